@@ -35,6 +35,7 @@ from app.schemas import horizon as horizon_s
 from app.schemas import lab as lab_s
 from app.schemas import survey as survey_s
 from app.schemas.operating_point import OperatingPointResult, RequirementResult
+from app.schemas.plots import without_plots
 from app.schemas.survey_impact import SurveyImpactRequest
 from app.services import bearing, celestial, compare, horizon, lab
 from app.services.cameras import camera_choices, camera_sources
@@ -159,11 +160,16 @@ class Analysis:
     validation_papers: tuple[str, ...] = ()
     """Papers of ``validation/cases.yaml`` whose published numbers the report's appendix lists."""
     report: ReportParts = ReportParts()
+    """How its PDF report is laid out from the page's results (:class:`ReportParts`)."""
     sections: tuple[Section, ...] = ()
     """Parts of the page computed when they come into view (:class:`Section`)."""
-    """How its PDF report is laid out from the page's results (:class:`ReportParts`)."""
+    plots_optional: bool = False
+    """``run`` takes ``plots=False`` and then builds no plots (nor what only they draw), leaving the result's plot
+    lists empty: what the JSON API answers without ``include=plots``, at the cost of the numbers alone."""
 
     cache: ResultCache = field(default_factory=ResultCache, compare=False, repr=False)
+    bare_cache: ResultCache = field(default_factory=ResultCache, compare=False, repr=False)
+    """Results without their plots (:attr:`plots_optional`), by plan."""
 
     def __post_init__(self):
         if self.csv is None:
@@ -178,10 +184,19 @@ class Analysis:
         """The page's form (:data:`app.forms.FORMS`), declared beside the request it fills."""
         return form_of(self.request)
 
-    def compute(self, catalog: CameraCatalog, plan: BaseModel):
-        """``run(catalog, plan)``, once per plan: the result of a plan seen before comes from the cache."""
+    def compute(self, catalog: CameraCatalog, plan: BaseModel, plots: bool = True):
+        """``run(catalog, plan)``, once per plan: the result of a plan seen before comes from the cache.
+
+        ``plots=False``: the result with its plot lists empty (:func:`app.schemas.plots.without_plots`), the whole
+        result's when it is kept, else, for an analysis whose plots are optional, one computed without them."""
         key = (id(catalog), plan.model_dump_json())
-        return self.cache.get_or_compute(key, lambda: self.run(catalog, plan))
+        if plots or not self.plots_optional:
+            result = self.cache.get_or_compute(key, lambda: self.run(catalog, plan))
+            return result if plots else without_plots(result)
+        whole = self.cache.get(key)
+        if whole is not None:
+            return without_plots(whole)
+        return self.bare_cache.get_or_compute(key, lambda: self.run(catalog, plan, plots=False))
 
     def parse_plan(self, params: Mapping) -> PlanForm:
         return (self.parse or partial(parse_plan, self.request))(params)
@@ -279,6 +294,7 @@ HORIZON = Analysis(
     ),
     context=_horizon_context,
     sections=(Section("catalog_fit", catalog_fit),),
+    plots_optional=True,
     key_sections=("verdict", "survey.selected", "operating_point", "camera", "sea_state", "summary"),
     parts=(
         Part(

@@ -15,7 +15,6 @@ from app.analyses import ANALYSES, Analysis, Part
 from app.api import ResultResponse
 from app.deps import AppSettings, Catalog
 from app.reports.pdf import PDF_RESPONSES, PaperQuery, Renderer, pdf_response
-from app.schemas.plots import without_plots
 
 
 def _slug(path: str) -> str:
@@ -48,8 +47,7 @@ def _whole_endpoint(analysis: Analysis):
     model = analysis.request
 
     def endpoint(req: model, catalog: Catalog, include: IncludeQuery = None):  # type: ignore[valid-type]
-        result = analysis.compute(catalog, req)
-        return ResultResponse(result if include == "plots" else without_plots(result))
+        return ResultResponse(analysis.compute(catalog, req, plots=include == "plots"))
 
     return endpoint
 

@@ -11,13 +11,14 @@ import numpy as np
 import pytest
 
 from app import views
+from app.analyses import BY_NAME
 from app.figures.export import plots_of
 from app.figures.plotly import figure, heatmap
 from app.schemas import bearing as bs
 from app.schemas import celestial as cs
 from app.schemas import compare as ks
 from app.schemas import horizon as hs
-from app.schemas.plots import HeatmapData
+from app.schemas.plots import HeatmapData, without_plots
 from app.schemas.survey_impact import SurveyImpactRequest
 from app.services import bearing, celestial, compare, horizon, survey
 from app.services.horizon import rotation
@@ -25,7 +26,9 @@ from app.services.survey import impact
 
 CACHES = (
     horizon._SLOPES,
+    horizon._SLOPE_CURVES,
     horizon._AT_BETA,
+    horizon._ROTATION_CURVES,
     horizon._REQUIREMENTS,
     rotation._ADVICE,
     survey._REFERENCE_ROWS,
@@ -116,11 +119,42 @@ def test_what_the_caches_hold_is_read_only(catalog):
     horizon.analysis(catalog, hs.HorizonAnalysisRequest())
     bearing.analysis(catalog, bs.BearingAnalysisRequest())
     slopes = next(iter(horizon._SLOPES._items.values()))
+    curves = next(iter(horizon._SLOPE_CURVES._items.values()))
     at_beta = next(iter(horizon._AT_BETA._items.values()))
+    rotations = next(iter(horizon._ROTATION_CURVES._items.values()))
     focal = next(iter(bearing._FOCAL_SWEEPS._items.values()))
-    for array in (slopes.curve.total, slopes.family[0], slopes.focal_sweep, at_beta.rot_m_beta, *focal):
+    for array in (curves.curve.total, curves.family[0], slopes.focal_sweep, at_beta.sweep_m_beta, rotations, *focal):
         with pytest.raises(ValueError):
             array[...] = np.nan
+
+
+@pytest.mark.parametrize(
+    ("analysis", "plans"),
+    [(a, plans) for a, plans in ((BY_NAME["horizon"], HORIZON),) if a.plots_optional],
+    ids=lambda v: getattr(v, "name", ""),
+)
+def test_a_result_without_plots_is_the_whole_result_less_its_plots(catalog, analysis, plans):
+    """What the JSON API computes without include=plots (no plot, no curve only a plot draws) is, number for number,
+    the whole result with its plot lists emptied, whichever of the two a plan meets first."""
+    for plan in plans:
+        bare_first = analysis.run(catalog, analysis.request(**plan), plots=False)
+        whole = analysis.run(catalog, analysis.request(**plan))
+        assert whole.plots and not bare_first.plots
+        assert bare_first.model_dump_json() == without_plots(whole).model_dump_json(), plan
+        _empty_caches()
+        whole_first = analysis.run(catalog, analysis.request(**plan))
+        assert analysis.run(catalog, analysis.request(**plan), plots=False).model_dump_json() == bare_first.model_dump_json()
+        assert whole_first.model_dump_json() == whole.model_dump_json(), plan
+
+
+def test_the_registry_answers_without_plots_from_either_cache(catalog):
+    horizon_analysis = BY_NAME["horizon"]
+    plan = hs.HorizonAnalysisRequest(beta_deg=6.25)
+    bare = horizon_analysis.compute(catalog, plan, plots=False)
+    assert not bare.plots and horizon_analysis.compute(catalog, plan, plots=False) is bare
+    whole = horizon_analysis.compute(catalog, plan)
+    assert whole.plots
+    assert horizon_analysis.compute(catalog, plan, plots=False).model_dump_json() == bare.model_dump_json()
 
 
 def test_a_new_plan_rebuilds_only_the_figures_whose_plot_changed(catalog):

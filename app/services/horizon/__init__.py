@@ -189,10 +189,12 @@ def _focal_lengths(camera: PinholeCamera, zoom: tuple[float, float] | None, coun
 ROTATIONS_DEG = np.linspace(0.0, 90.0, 91)
 """Rotations about the optical axis of the m_beta(psi) curve. [deg]"""
 SLOPE_PARTS = 32
-"""Slope parts kept (:func:`_slopes`, :func:`_at_beta`): a plan that changes only its height, sea, survey or field
-inputs takes them from the cache."""
+"""Slope parts kept (:func:`_slopes`, :func:`_at_beta` and their curves): a plan that changes only its height, sea,
+survey or field inputs takes them from the cache."""
 _SLOPES: LRUCache["_Slopes"] = LRUCache(SLOPE_PARTS)
 _AT_BETA: LRUCache["_AtBeta"] = LRUCache(SLOPE_PARTS)
+_SLOPE_CURVES: LRUCache["_SlopeCurves"] = LRUCache(SLOPE_PARTS)
+_ROTATION_CURVES: LRUCache[np.ndarray] = LRUCache(SLOPE_PARTS)
 _REQUIREMENTS: LRUCache[s.RequirementResult] = LRUCache(SLOPE_PARTS)
 """The page's requirement (heights x focal lengths x rotations for the plan's order) by its question, which does not
 hold the operating height: a new height takes it from here."""
@@ -206,30 +208,36 @@ def _frozen(x: np.ndarray) -> np.ndarray:
 
 @dataclass(frozen=True)
 class _Slopes:
-    """What the analysis takes from the camera, its zoom and the plan's eq. (3) options over the slopes [0, beta_max]
-    alone: not from the slope of interest, the height, the sea or the survey. Shared between results: read only."""
+    """What the key numbers and the advice take from the camera, its zoom and the plan's eq. (3) options over the
+    slopes [0, beta_max] alone: not from the slope of interest, the height, the sea or the survey. Shared between
+    results: read only."""
 
-    curve: Propagation
-    """m_beta over the plan's slopes (Figure 16). [rad]"""
-    family: list[np.ndarray]
-    """m_beta over the slopes at each of :data:`FOCAL_CURVES` focal lengths (Figure 19). [rad]"""
-    focal_family: np.ndarray
     focal_sweep: np.ndarray
     is_zoom: bool
     rotation: rotation_advice.RotationAdvice
 
 
 @dataclass(frozen=True)
+class _SlopeCurves:
+    """The curves over the slopes that only the plots draw (:func:`_slope_curves`), with the same key as
+    :class:`_Slopes`. Shared between results: read only."""
+
+    curve: Propagation
+    """m_beta over the plan's slopes (Figure 16). [rad]"""
+    family: list[np.ndarray]
+    """m_beta over the slopes at each of :data:`FOCAL_CURVES` focal lengths (Figure 19). [rad]"""
+    focal_family: np.ndarray
+
+
+@dataclass(frozen=True)
 class _AtBeta:
-    """What the analysis takes from the camera and the eq. (3) options at the plan's slope beta (still not from
-    the height, the sea or the survey). Shared between results: read only."""
+    """What the key numbers and the advice take from the camera and the eq. (3) options at the plan's slope beta
+    (still not from the height, the sea or the survey). Shared between results: read only."""
 
     key: s.HorizonMeanErrorResult
     monte_carlo_m_beta_deg: float
     sweep_m_beta: np.ndarray
     """m_beta at beta over :attr:`_Slopes.focal_sweep`. [rad]"""
-    rot_m_beta: np.ndarray
-    """m_beta at beta over :data:`ROTATIONS_DEG`. [rad]"""
     rotated_m_beta_deg: float
     best_focal_length_mm: float
     best_focal_m_beta_deg: float
@@ -241,17 +249,23 @@ def _slope_key(camera: PinholeCamera, zoom, req: s.HorizonAnalysisRequest, *name
 
 def _slopes(camera: PinholeCamera, zoom, req: s.HorizonAnalysisRequest) -> _Slopes:
     def compute() -> _Slopes:
+        # Zoom trade-off (Figures 9, 17-18) and rotation about the optical axis (conclusion 4): the horizon at
+        # slope beta runs at psi + beta to the rows, so the best psi depends on the slopes expected, [-beta_max, beta_max].
+        focal_sweep, is_zoom = _focal_lengths(camera, zoom, 60)
+        conv, rho = req.alpha_convention, req.alpha_correlation
+        rotation = rotation_advice.advise(camera, req.beta_max_deg, conv, rho, req.m_f_mm, req.m_w_mm, req.m_alpha_rad)
+        return _Slopes(focal_sweep=_frozen(focal_sweep), is_zoom=is_zoom, rotation=rotation)
+
+    return _SLOPES.get_or_compute(_slope_key(camera, zoom, req, "beta_max_deg", "beta_points"), compute)
+
+
+def _slope_curves(camera: PinholeCamera, zoom, req: s.HorizonAnalysisRequest) -> _SlopeCurves:
+    def compute() -> _SlopeCurves:
         beta_deg = np.degrees(np.linspace(0.0, np.radians(req.beta_max_deg), req.beta_points))
-        # Focal-length family and zoom trade-off (Figures 9, 17-19).
-        focal_family, is_zoom = _focal_lengths(camera, zoom, FOCAL_CURVES)
-        focal_sweep, _ = _focal_lengths(camera, zoom, 60)
+        focal_family, _ = _focal_lengths(camera, zoom, FOCAL_CURVES)
         family = slope_error_curve(camera, req, beta_deg[None, :], focal_length_mm=focal_family[:, None]).total
         curve = slope_error_curve(camera, req, beta_deg)
-        conv, rho = req.alpha_convention, req.alpha_correlation
-        # Rotation about the optical axis (conclusion 4): the horizon at slope beta runs at psi + beta to
-        # the rows, so the best psi depends on the slopes expected, [-beta_max, beta_max].
-        rotation = rotation_advice.advise(camera, req.beta_max_deg, conv, rho, req.m_f_mm, req.m_w_mm, req.m_alpha_rad)
-        return _Slopes(
+        return _SlopeCurves(
             curve=Propagation(
                 _frozen(curve.total),
                 {n: _frozen(v) for n, v in curve.components.items()},
@@ -259,12 +273,9 @@ def _slopes(camera: PinholeCamera, zoom, req: s.HorizonAnalysisRequest) -> _Slop
             ),
             family=[_frozen(row) for row in family],
             focal_family=_frozen(focal_family),
-            focal_sweep=_frozen(focal_sweep),
-            is_zoom=is_zoom,
-            rotation=rotation,
         )
 
-    return _SLOPES.get_or_compute(_slope_key(camera, zoom, req, "beta_max_deg", "beta_points"), compute)
+    return _SLOPE_CURVES.get_or_compute(_slope_key(camera, zoom, req, "beta_max_deg", "beta_points"), compute)
 
 
 def _at_beta(camera: PinholeCamera, zoom, req: s.HorizonAnalysisRequest, slopes: _Slopes) -> _AtBeta:
@@ -276,7 +287,6 @@ def _at_beta(camera: PinholeCamera, zoom, req: s.HorizonAnalysisRequest, slopes:
             key=_mean_error(camera, req, req.beta_deg),
             monte_carlo_m_beta_deg=slope_monte_carlo_deg(camera, req, req.beta_deg, ANALYSIS_MC_SAMPLES, 0),
             sweep_m_beta=_frozen(sweep),
-            rot_m_beta=_frozen(slope_error_curve(camera, req, req.beta_deg, rotation_deg=ROTATIONS_DEG).total),
             rotated_m_beta_deg=float(np.degrees(rotated)),
             best_focal_length_mm=f_best,
             best_focal_m_beta_deg=_mean_error(camera.with_focal_length(f_best), req, req.beta_deg).m_beta_deg,
@@ -286,7 +296,17 @@ def _at_beta(camera: PinholeCamera, zoom, req: s.HorizonAnalysisRequest, slopes:
     return _AT_BETA.get_or_compute(key, compute)
 
 
-def analysis(catalog: CameraCatalog, req: s.HorizonAnalysisRequest) -> s.HorizonAnalysisResult:
+def _rotation_curve(camera: PinholeCamera, zoom, req: s.HorizonAnalysisRequest) -> np.ndarray:
+    """m_beta at the plan's slope over :data:`ROTATIONS_DEG`, for the plot of Figure 30 alone. [rad]"""
+    key = _slope_key(camera, zoom, req, "beta_deg")
+    return _ROTATION_CURVES.get_or_compute(
+        key, lambda: _frozen(slope_error_curve(camera, req, req.beta_deg, rotation_deg=ROTATIONS_DEG).total)
+    )
+
+
+def analysis(catalog: CameraCatalog, req: s.HorizonAnalysisRequest, plots: bool = True) -> s.HorizonAnalysisResult:
+    """The whole horizon plan. ``plots=False`` leaves the plot lists empty and skips what only the plots draw (the
+    curves over the slopes and rotations, the survey's curves over depth): the JSON API without ``include=plots``."""
     camera = resolve_camera(catalog, req.camera, req.focal_length_mm)
     zoom = focal_range_mm(catalog, req.camera)
     k, radius = req.refraction_k, req.earth_radius_m
@@ -298,13 +318,9 @@ def analysis(catalog: CameraCatalog, req: s.HorizonAnalysisRequest) -> s.Horizon
     fov = float(field_of_view(chord, f))
     pixels_along = chord / camera.pixel_pitch_x_mm
 
-    h = np.linspace(req.height_min_m, req.height_max_m, req.height_points)
-    beta = np.linspace(0.0, np.radians(req.beta_max_deg), req.beta_points)
     slopes = _slopes(camera, zoom, req)
     at = _at_beta(camera, zoom, req, slopes)
-    key, curve, family, rotation = at.key, slopes.curve, slopes.family, slopes.rotation
-    focal_family, focal_sweep, is_zoom = slopes.focal_family, slopes.focal_sweep, slopes.is_zoom
-    psi_best = rotation.rotation_deg
+    key, rotation = at.key, slopes.rotation
 
     # the operating point's sigma model gives h* too: computed once, for the key numbers, the plots and the advice
     point = operating_point.evaluate(camera, req)
@@ -324,7 +340,7 @@ def analysis(catalog: CameraCatalog, req: s.HorizonAnalysisRequest) -> s.Horizon
         monte_carlo_samples=ANALYSIS_MC_SAMPLES,
         recommended_focal_length_mm=at.best_focal_length_mm,
         focal_length_gain_pct=100.0 * (1.0 - at.best_focal_m_beta_deg / key.m_beta_deg) if key.m_beta_deg > 0 else 0.0,
-        recommended_rotation_deg=psi_best,
+        recommended_rotation_deg=rotation.rotation_deg,
         rotation_gain_pct=rotation.gain_pct,
         rotation_advice=rotation.text,
         rotated_m_beta_deg=at.rotated_m_beta_deg,
@@ -332,27 +348,6 @@ def analysis(catalog: CameraCatalog, req: s.HorizonAnalysisRequest) -> s.Horizon
         edge_pair=key.edge_pair,
         sagitta_px_at_max_height=s_c_max,
         dominant_input=dominant,
-    )
-
-    ctx = horizon_plots.PlotInputs(
-        camera=camera,
-        req=req,
-        sea=sea,
-        h=h,
-        beta=beta,
-        chord=chord,
-        fov=fov,
-        pixels_along=pixels_along,
-        curve=curve,
-        family=family,
-        focal_family=focal_family,
-        focal_sweep=focal_sweep,
-        sweep_m_beta=at.sweep_m_beta,
-        is_zoom=is_zoom,
-        psi=np.radians(ROTATIONS_DEG),
-        rot_m_beta=at.rot_m_beta,
-        h_star=h_star,
-        r_beta_deg=r_beta_deg,
     )
     survey = survey_service.assess(
         point.roll_sigma_deg,
@@ -366,14 +361,39 @@ def analysis(catalog: CameraCatalog, req: s.HorizonAnalysisRequest) -> s.Horizon
     need = _REQUIREMENTS.get_or_compute(
         (camera, zoom, need_req.model_dump_json()), lambda: operating_point.requirement_for(camera, zoom, need_req)
     )
+    zoom_sweep = (slopes.focal_sweep, at.sweep_m_beta) if slopes.is_zoom else None
+    drawn = []
+    if plots:
+        curves = _slope_curves(camera, zoom, req)
+        ctx = horizon_plots.PlotInputs(
+            camera=camera,
+            req=req,
+            sea=sea,
+            h=np.linspace(req.height_min_m, req.height_max_m, req.height_points),
+            beta=np.linspace(0.0, np.radians(req.beta_max_deg), req.beta_points),
+            chord=chord,
+            fov=fov,
+            pixels_along=pixels_along,
+            curve=curves.curve,
+            family=curves.family,
+            focal_family=curves.focal_family,
+            focal_sweep=slopes.focal_sweep,
+            sweep_m_beta=at.sweep_m_beta,
+            is_zoom=slopes.is_zoom,
+            psi=np.radians(ROTATIONS_DEG),
+            rot_m_beta=_rotation_curve(camera, zoom, req),
+            h_star=h_star,
+            r_beta_deg=r_beta_deg,
+        )
+        drawn = horizon_plots.plots(ctx) + survey_service.plots(survey)
     return s.HorizonAnalysisResult(
         camera=camera_summary(catalog, req.camera, camera),
         sea_state=sea,
         summary=summary,
         mean_error=key,
-        plots=horizon_plots.plots(ctx) + survey_service.plots(survey),
+        plots=drawn,
         reference_sensors=[s.ReferenceSensor(**vars(r)) for r in REFERENCE_SENSORS],
-        recommendations=horizon_advice.recommendations(ctx, summary),
+        recommendations=horizon_advice.recommendations(camera, req, sea, summary, zoom_sweep),
         discrepancies=horizon_advice.discrepancies(req, camera, key.edge_pair),
         verdict=horizon_advice.verdict(point, survey, need, summary, req, operating_point.what_to_change(camera, req, point)),
         operating_point=point,

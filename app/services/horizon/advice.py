@@ -11,15 +11,23 @@ from app.schemas.operating_point import OperatingPointResult, RequirementResult
 from app.schemas.plots import Discrepancy, Recommendation
 from app.schemas.survey import OrderImpact, SurveyImpactResult
 from app.services.horizon.operating_point import FACTOR_LABELS
-from app.services.horizon.plots import INPUT_LABELS, PlotInputs
+from app.services.horizon.plots import INPUT_LABELS
 
 
-def recommendations(c: PlotInputs, summary: s.AnalysisSummary) -> list[Recommendation]:
-    cam, req = c.camera, c.req
+def recommendations(
+    cam: PinholeCamera,
+    req: s.HorizonAnalysisRequest,
+    sea: s.SeaStateOut,
+    summary: s.AnalysisSummary,
+    zoom_sweep: tuple[np.ndarray, np.ndarray] | None,
+) -> list[Recommendation]:
+    """The plan's advice. ``zoom_sweep``: the focal lengths over the zoom range [mm] and m_beta at the plan's slope
+    over them [rad]; None for a fixed lens."""
     out: list[Recommendation] = []
-    if c.is_zoom:
-        lo, hi = float(c.focal_sweep[0]), float(c.focal_sweep[-1])
-        m_hi = float(np.degrees(c.sweep_m_beta[-1]))
+    if zoom_sweep is not None:
+        focal_sweep, sweep_m_beta = zoom_sweep
+        lo, hi = float(focal_sweep[0]), float(focal_sweep[-1])
+        m_hi = float(np.degrees(sweep_m_beta[-1]))
         best = summary.recommended_focal_length_mm
         if summary.focal_length_gain_pct < 0.05:
             text = f"Smallest m_β at β = {req.beta_deg:g}° over the zoom range: the {cam.focal_length_mm:g} mm in use. "
@@ -56,12 +64,12 @@ def recommendations(c: PlotInputs, summary: s.AnalysisSummary) -> list[Recommend
             ),
         )
     )
-    if c.sea.wave_height_m > 0:
+    if sea.wave_height_m > 0:
         above = req.height_max_m > summary.threshold_height_m
         out.append(
             Recommendation(
                 topic="Sea state",
-                text=f"With waves of {c.sea.wave_height_m:g} m the waves, not the pixel, limit the resolution below "
+                text=f"With waves of {sea.wave_height_m:g} m the waves, not the pixel, limit the resolution below "
                 f"h* = {summary.threshold_height_m:.1f} m (c_β > r_β)."
                 + (
                     f" Above it the resolution is r_β = {summary.r_beta_deg:.4f}°."
