@@ -17,6 +17,7 @@ from app.schemas.common import ErrorResponse
 from app.services.child import start_fork_server
 from app.services.lab.cluster import close_clients
 from app.settings import ROOT, get_settings
+from app.templating import templates
 from app.web import analysis_pages, assets, cameras_page, lab, pages, validation
 
 try:
@@ -25,10 +26,30 @@ except PackageNotFoundError:
     VERSION = "0.1.0"
 
 
+NO_ROUTE_SCOPE = {"type": "http", "method": "GET", "path": "/\x00", "root_path": "", "query_string": b"", "headers": []}
+"""A request no route matches: each router, asked whether it matches, builds its routes' matching."""
+
+
+def warm_up(app: FastAPI) -> None:
+    """Do before serving what a worker's first requests would otherwise do while holding the GIL.
+
+    Jinja compiles a template at its first use, and FastAPI builds an included router's route matching
+    at the first request that reaches it, on the event loop. Done lazily in a worker that has just
+    started, both fell on the first reports and analyses of a storm: the templates alone take about
+    0.3 s of Python, and with them the worker's /healthz answered in 345-548 ms instead of under 50
+    (``make abuse``'s reports, the first after start). Both are cached for the life of the process,
+    so a second call costs microseconds."""
+    for name in templates.env.list_templates(extensions=["html"]):
+        templates.env.get_template(name)
+    for route in app.router.routes:
+        route.matches(dict(NO_ROUTE_SCOPE))
+
+
 @asynccontextmanager
 async def lifespan(app: FastAPI):
     # Validate the catalog before serving: a bad camera file stops start-up, naming file and field.
     load_catalog(get_settings().cameras_dir)
+    warm_up(app)
     # the fork server of the photos, camera files and lab pools, started in the background: the first
     # photo or camera file does not wait for its start and preload (a second or two)
     threading.Thread(target=start_fork_server, name="optonav-fork-server-start", daemon=True).start()

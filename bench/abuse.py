@@ -708,9 +708,10 @@ def main() -> int:
     rows: list[Row] = []
     prober = Prober(url)
     try:
-        with httpx.Client(base_url=url, timeout=60) as c:  # warm both workers and their browsers
-            for _ in range(6):
-                c.post("/api/v1/celestial/report", json={})
+        # warm both workers and their browsers: a connection each, since one kept alive stays with
+        # the worker that accepted it and left the other's browser to start in the storm
+        for _ in range(6):
+            httpx.post(f"{url}/api/v1/celestial/report", json={}, timeout=60, headers={"connection": "close"})
         prober.start()
         for phase in (storm, slow_bodies, jobs_across_workers):
             started = time.time()
