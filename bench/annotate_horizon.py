@@ -60,7 +60,47 @@ def propose(grey: np.ndarray, seed_px: np.ndarray, step_px: int = 20, reach_px: 
         rows.append(lo + i + 0.5 + offset)
         strength.append(fall[i])
         sky_minus_sea.append(sky - sea)
-    rows, strength = np.asarray(rows), np.asarray(strength)
+    return _kept(cols, np.asarray(rows), np.asarray(strength), w)
+
+
+def propose_departure(grey: np.ndarray, seed_px: np.ndarray, step_px: int = 20, reach_px: int = 8):
+    """First-departure-from-the-sky horizon points near the seed polyline, for glitter up to the horizon.
+
+    Where glints make the sea both brighter and darker than the sky, and a haze band lies between,
+    the steepest step of :func:`propose` is often inside the glitter. Here, in the mean of the 21
+    columns about each point, the sky is the 10 rows from ``reach_px`` + 10 to ``reach_px`` above
+    the seed, and going down from there the first row whose brightness departs from the sky's by
+    more than 3 grey levels, or whose texture (mean |Laplacian| of the log grey level) is more than
+    five times the sky's, is the first row of the sea; the point is half a row above it (the edge
+    between two rows). This is where a person sees the sky stop on a crop. The strength is the
+    texture below over the sky's.
+
+    Returns
+    -------
+    tuple of ndarray
+        (columns, rows, kept) as :func:`propose`. [px]
+    """
+    h, w = grey.shape
+    img = grey.astype(np.float32)
+    lap = np.abs(cv2.Laplacian(np.log1p(img), cv2.CV_32F, ksize=3))
+    cols = np.arange(step_px // 2, w - HALF_WIDTH_PX, step_px)
+    seed_rows = np.interp(cols, seed_px[:, 0], seed_px[:, 1])
+    rows, strength = [], []
+    for c, r in zip(cols, seed_rows):
+        r0 = int(round(r))
+        span = slice(max(0, c - 2 * HALF_WIDTH_PX), c + 2 * HALF_WIDTH_PX + 1)
+        column, texture = img[:, span].mean(axis=1), lap[:, span].mean(axis=1)
+        top = max(0, r0 - reach_px - 10)
+        sky, sky_texture = column[top : top + 10].mean(), texture[top : top + 10].mean() + 1e-3
+        lo = top + 10
+        departs = (np.abs(column[lo : r0 + 2 * reach_px] - sky) > 3.0) | (texture[lo : r0 + 2 * reach_px] > 5.0 * sky_texture)
+        first = lo + int(np.argmax(departs)) if departs.any() else r0
+        rows.append(first - 0.5)
+        strength.append(float(texture[first : first + 10].mean() / sky_texture))
+    return _kept(cols, np.asarray(rows), np.asarray(strength), w)
+
+
+def _kept(cols, rows, strength, w):
     kept = strength > np.median(strength) / 3.0
     for _ in range(3):
         u = (cols - (w - 1) / 2.0) / ((w - 1) / 2.0)
@@ -122,6 +162,9 @@ def main(argv=None) -> int:
     parser.add_argument("--seed", nargs="*", help="col,row points on the horizon; default the annotation on file")
     parser.add_argument("--step", type=int, default=20)
     parser.add_argument("--reach", type=int, default=8)
+    parser.add_argument(
+        "--cue", choices=("gradient", "departure"), default="gradient", help="departure: for glitter up to the horizon"
+    )
     parser.add_argument("--sheet", type=Path)
     parser.add_argument("--write", action="store_true", help="record the proposed points in bench/horizon_photos.json")
     args = parser.parse_args(argv)
@@ -133,7 +176,11 @@ def main(argv=None) -> int:
         if args.seed
         else np.asarray(entry["points_px"], dtype=float)
     )
-    cols, rows, kept = propose(cv2.cvtColor(image, cv2.COLOR_BGR2GRAY), seed[np.argsort(seed[:, 0])], args.step, args.reach)
+    seed = seed[np.argsort(seed[:, 0])]
+    if args.cue == "departure":
+        cols, rows, kept = propose_departure(cv2.cvtColor(image, cv2.COLOR_BGR2GRAY), seed, args.step, args.reach)
+    else:
+        cols, rows, kept = propose(cv2.cvtColor(image, cv2.COLOR_BGR2GRAY), seed, args.step, args.reach)
     if args.sheet:
         sheet(image, seed, cols, rows, kept, args.sheet)
     u = (cols - 639.5) / 639.5

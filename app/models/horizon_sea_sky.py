@@ -21,11 +21,16 @@ frame well under a second on two cores:
    (:func:`_local_sky`), so glare brighter than the sky and dark water both read as sea, and a
    candidate needs sky-like rows just above it: the first departure from the sky, not the
    strongest edge inside the glitter.
-3. **Robust line** (:func:`robust_line`): RANSAC over the candidates, counting the columns a line
+3. **Robust line** (:func:`app.models.horizon_robust_fit.robust_line`): RANSAC over the candidates, counting the columns a line
    explains; then each column's candidate nearest the line, refined to sub-pixel (centroid of the
    fall), and a least-squares line through them trimmed at 3.5 robust sigmas. Columns where
    something covers the horizon give no inlier, so the line follows the open-sea stretches and
    runs on behind the cover.
+
+Where no region-model line has such a step (sun glitter up to the horizon makes the sea just
+below it brighter than the sky in places), the texture cue of :mod:`app.models.horizon_texture`
+seeds the same full-frame refinement, and the boundary is kept only where both cues agree and
+the water between the glints below it is not the sky's colour (:func:`sea_between_glints`).
 
 :func:`open_sea_columns` then says in which columns the fitted line really has sky above and sea
 below, the figure the quality gates of :mod:`app.models.horizon_detect` read.
@@ -41,6 +46,8 @@ import cv2
 import numpy as np
 
 from app.models.horizon_edges import _refine, _smooth_columns
+from app.models.horizon_robust_fit import MAX_BOW, BoundaryCandidates, refine_boundary, robust_line
+from app.models.horizon_texture import STEP_ROWS, texture_line
 
 COARSE_WIDTH_PX = 128
 """Width of the copy the region model searches. [px]"""
@@ -52,7 +59,6 @@ MIN_REGION_FRACTION = 0.04
 """Smallest share of the frame either region may have. [-]"""
 CANDIDATES_PER_COLUMN = 3
 """Falls kept per column as horizon candidates. [-]"""
-RANSAC_HYPOTHESES = 300
 FEATURE_FLOOR = 3.0
 """Smallest spread a colour feature is scaled by (8-bit L*a*b* or grey units). [-]"""
 TEXTURE_FLOOR = 0.1
@@ -95,28 +101,6 @@ class RegionLine:
     slope: float
     score: float
     band_px: float
-
-
-@dataclass(frozen=True)
-class BoundaryCandidates:
-    """Up to :data:`CANDIDATES_PER_COLUMN` sky-to-sea falls per column inside the band.
-
-    ``columns_px``, ``rows_px``: (K, W) positions (NaN where a column has fewer) [px];
-    ``fall``: the fall of the discriminant there, in units of the local sky-sea difference [-];
-    ``noise``: robust standard deviation of the discriminant's row differences in the band [-];
-    ``profile``: the smoothed discriminant of the band (rows x columns), sky 1 and sea 0 [-];
-    ``band_top_px``: the full-resolution row of the band's first row in each column [px];
-    ``separation``: the local sky and sea classes' distance in pooled standard deviations [-].
-    """
-
-    columns_px: np.ndarray
-    rows_px: np.ndarray
-    fall: np.ndarray
-    peak: np.ndarray
-    noise: float
-    profile: np.ndarray
-    band_top_px: np.ndarray
-    separation: float
 
 
 def _grey(image: np.ndarray) -> np.ndarray:
@@ -522,57 +506,6 @@ def _smooth_above(texture_map: np.ndarray, start: np.ndarray, length: int, idx: 
     return above <= MAX_TEXTURE_RATIO * below + floor
 
 
-def robust_line(candidates: BoundaryCandidates, width_px: int, threshold_px: float, seed: int = 0):
-    """RANSAC over the candidates, then a trimmed least-squares line through the inliers.
-
-    Parameters
-    ----------
-    candidates : BoundaryCandidates
-    width_px : int
-        Width of the frame. [px]
-    threshold_px : float
-        Consensus distance of a candidate from a hypothesis. [px]
-    seed : int
-        Seed of the hypothesis sampling, fixed so a given image always gives the same answer.
-
-    Returns
-    -------
-    tuple of ndarray
-        (columns, rows, falls) of the inliers, at most one per column. [px, px, -]
-    """
-    ok = np.isfinite(candidates.rows_px)
-    c, r, f = candidates.columns_px[ok], candidates.rows_px[ok], candidates.fall[ok]
-    if c.size < 10:
-        raise ValueError("too few boundary candidates")
-    rng = np.random.default_rng(seed)
-    # strong falls are likelier horizon points: sample them more often
-    p = f / f.sum()
-    i = rng.choice(c.size, RANSAC_HYPOTHESES, p=p)
-    j = rng.choice(c.size, RANSAC_HYPOTHESES, p=p)
-    keep = np.abs(c[i] - c[j]) >= width_px / 6.0
-    if not np.any(keep):
-        raise ValueError("boundary candidates span too little of the width")
-    i, j = i[keep], j[keep]
-    slope = (r[j] - r[i]) / (c[j] - c[i])
-    dist = np.abs(r[None, :] - r[i, None] - slope[:, None] * (c[None, :] - c[i, None]))
-    support = np.sum((dist < threshold_px) * np.minimum(f / np.median(f), 3.0)[None, :], axis=1)
-    best = int(np.argmax(support))
-    line = (slope[best], r[i[best]] - slope[best] * c[i[best]])
-    for _ in range(4):
-        c_in, r_in, f_in = _nearest_per_column(candidates, line, threshold_px)
-        if c_in.size < 10:
-            raise ValueError("too few boundary points on one line")
-        b, a = np.polyfit(c_in, r_in, 1)
-        res = r_in - (a + b * c_in)
-        spread = 1.4826 * float(np.median(np.abs(res)))
-        keep = np.abs(res) < max(0.75, 3.5 * spread)
-        b, a = np.polyfit(c_in[keep], r_in[keep], 1)
-        line = (b, a)
-        threshold_px = max(0.75, min(threshold_px, 3.5 * spread + 0.5))
-    c_in, r_in, f_in = _nearest_per_column(candidates, line, threshold_px)
-    return c_in, r_in, f_in
-
-
 def open_sea_columns(
     candidates: BoundaryCandidates, rows_px: np.ndarray, gap_px: float = 2.0, reach_px: float = 5.0
 ) -> np.ndarray:
@@ -629,74 +562,6 @@ class SeaSkyBoundary:
 SEARCH_WIDTH_PX = 640
 """Width of the copy on which the region model's lines are turned into candidate boundaries and
 judged; only the chosen one is refined on the full frame (coarse to fine). [px]"""
-MAX_BOW = 0.004
-"""Largest sagitta over the half-width, as a share of the width, of the curve the full-frame
-refinement follows to pick its inliers: a lens's residual distortion bows the horizon by a few
-pixels, and a straight line through the bowed points is still the best straight horizon. [-]"""
-
-
-def refine_boundary(candidates: BoundaryCandidates, width_px: int, line, threshold_px: float, iterations: int = 4):
-    """Inliers of a known approximate line: each column's candidate nearest a gently bowed curve.
-
-    Parameters
-    ----------
-    candidates : BoundaryCandidates
-        Of the full frame, in a narrow band about ``line``.
-    line : tuple of float
-        (slope, intercept) of the approximate line, row = intercept + slope col. [-, px]
-    threshold_px : float
-        Distance from the curve within which a candidate is an inlier. [px]
-
-    Returns
-    -------
-    tuple of ndarray
-        (columns, rows, falls) of the inliers, at most one per column. [px, px, -]
-
-    Notes
-    -----
-    The curve is row = a + b u + c u^2 with u the column from the centre over the half-width and
-    |c| at most :data:`MAX_BOW` times the width, fitted by trimmed least squares; the
-    straight line the caller fits through the inliers is unchanged by it where the horizon is
-    straight, and follows the chord of a bowed one instead of only its middle.
-    """
-    half = (width_px - 1) / 2.0
-    slope, intercept = line
-    coef = np.array([intercept + slope * half, slope * half, 0.0])
-    thr = threshold_px
-    for _ in range(iterations):
-        c_in, r_in, f_in = _nearest_per_column(candidates, coef, thr, half)
-        if c_in.size < 10:
-            raise ValueError("too few boundary points on one line")
-        u = (c_in - half) / half
-        basis = np.column_stack([np.ones_like(u), u, u * u])
-        keep = np.ones(u.size, bool)
-        for _ in range(2):
-            coef = np.linalg.lstsq(basis[keep], r_in[keep], rcond=None)[0]
-            res = r_in - basis @ coef
-            spread = 1.4826 * float(np.median(np.abs(res[keep])))
-            keep = np.abs(res) < max(0.75, 3.5 * spread)
-        bow = MAX_BOW * width_px
-        if abs(coef[2]) > bow:
-            coef[2] = math.copysign(bow, coef[2])
-            coef[:2] = np.linalg.lstsq(basis[keep][:, :2], r_in[keep] - coef[2] * u[keep] ** 2, rcond=None)[0]
-        thr = max(0.75, min(threshold_px, 3.5 * spread + 0.5))
-    return _nearest_per_column(candidates, coef, thr, half)
-
-
-def _nearest_per_column(candidates: BoundaryCandidates, curve, threshold_px, half=None):
-    """Each column's candidate nearest the line (slope, intercept), or the curve (a, b, c) in u = (col - half) / half."""
-    if half is None:
-        slope, intercept = curve
-        ref = intercept + slope * candidates.columns_px
-    else:
-        u = (candidates.columns_px - half) / half
-        ref = curve[0] + curve[1] * u + curve[2] * u * u
-    d = np.abs(candidates.rows_px - ref)
-    d = np.where(np.isfinite(d), d, np.inf)
-    pick = np.argmin(d, axis=0)
-    cols = np.arange(d.shape[1])
-    near = d[pick, cols] < threshold_px
-    return candidates.columns_px[pick, cols][near], candidates.rows_px[pick, cols][near], candidates.fall[pick, cols][near]
 
 
 def _judge(image, texture, line, threshold, seed, coarse):
@@ -750,7 +615,7 @@ def sea_sky_boundary(image: np.ndarray, threshold_px: float | None = None, seed:
     # an exact factor (the last few rows and columns left out) keeps OpenCV's area average on its
     # fast integer path: a 12 MP frame reduced by 7.003 instead of 7 costs ten times as long
     search = image if factor == 1 else cv2.resize(image[: hs * factor, : ws * factor], (ws, hs), interpolation=cv2.INTER_AREA)
-    fx = fy = float(factor)
+    fy = float(factor)
     # texture on log intensity, so photon noise (brighter in the sky, relatively weaker) reads as
     # less texture in a bright sky than in a darker sea, and glitter as much more
     stacked = with_texture(search)
@@ -769,7 +634,16 @@ def sea_sky_boundary(image: np.ndarray, threshold_px: float | None = None, seed:
             continue
         if open_share >= MIN_OPEN_TO_CHOOSE and fall_snr >= MIN_FALL_SNR:
             found.append((a + b * (ws - 1) / 2.0, b, a))
-    if not found:
+    scale = pixel_scale(h)
+    if found:
+        _, b, a = min(found)
+        return _on_frame(image, b, a, factor, threshold, coarse, scale, len(lines))
+    # no brightness or colour step: glitter up to the horizon? The texture's rise under a smooth sky
+    try:
+        seed_line = texture_line(stacked[..., -1], max(1.5, threshold / fy), seed)
+    except ValueError:
+        seed_line = None
+    if seed_line is None or seed_line.n_columns < MIN_TEXTURE_COLUMNS * seed_line.n_groups:
         if textured_sky:
             raise ValueError(
                 "the straight boundaries found have glitter or waves above them, not a smooth sky: "
@@ -778,21 +652,62 @@ def sea_sky_boundary(image: np.ndarray, threshold_px: float | None = None, seed:
         raise ValueError(
             f"no straight boundary with sky above and sea below: at best over {100.0 * best_open:.0f} % of the width"
         )
-    _, b, a = min(found)
-    # the search copy's pixel centre x is the frame's (x + 1/2) f - 1/2
-    slope = b * fy / fx
-    intercept = (a + b * (0.5 / fx - 0.5) + 0.5) * fy - 0.5
+    boundary = _on_frame(image, seed_line.slope, seed_line.intercept, factor, threshold, coarse, scale, len(lines), seed_line)
+    return replace(boundary, separation=max(boundary.separation, seed_line.separation))
+
+
+MIN_TEXTURE_COLUMNS = 0.5
+"""Share of the column groups whose texture rise lies on the texture cue's line for that line to
+seed the full-frame refinement; the same share as the quality gate's inliers
+(:data:`app.models.horizon_detect.MIN_INLIER_FRACTION`). [-]"""
+MAX_CUE_GAP = 3.0
+"""Largest distance, in search-copy rows, by which the refined sky-sea boundary may lie above the
+texture cue's line or below it by more than the texture's own reach (:data:`app.models.horizon_texture.STEP_ROWS`),
+median over the inliers: the two cues must describe the same boundary. [px]"""
+
+
+def _to_frame(b: float, a: float, factor: float) -> tuple[float, float]:
+    """(slope, intercept) on the frame of a search copy's line row = a + b col, ``factor`` times smaller:
+    the copy's pixel centre x is the frame's (x + 1/2) f - 1/2. [-, px]"""
+    return b, (a + b * (0.5 / factor - 0.5) + 0.5) * factor - 0.5
+
+
+def _on_frame(image, b, a, factor, threshold, coarse, scale, lines_tried, seed_line=None) -> "SeaSkyBoundary":
+    """The search copy's line row = a + b col refined on the full frame and judged.
+
+    With ``seed_line``, the texture cue's line, the band's candidates are first searched by RANSAC
+    (the texture rises where the glints start, a few rows from the sky's edge), and the result must
+    agree with the texture line within :data:`MAX_CUE_GAP`.
+    """
+    h, w = image.shape[:2]
+    f = float(factor)
+    slope, intercept = _to_frame(b, a, f)
     fine = RegionLine(
         centre_row_px=intercept + slope * (w - 1) / 2.0,
         slope=slope,
         score=0.0,
-        band_px=max(2.0 * threshold, 1.5 * fy) + MAX_BOW * w,
+        band_px=max(2.0 * threshold, 1.5 * f) + MAX_BOW * w,
     )
-    scale = pixel_scale(h)
-    cand = _boundary_points_in_strip(image, fine, coarse.scaled(fx, h, w), scale)
+    cand = _boundary_points_in_strip(image, fine, coarse.scaled(f, h, w), scale)
+    if seed_line is not None:
+        cols, rows, _ = robust_line(cand, w, threshold)
+        gap = float(np.median(rows - (intercept + slope * cols)) / f)
+        slope, intercept = np.polyfit(cols, rows, 1)
+        if not -MAX_CUE_GAP <= gap <= MAX_CUE_GAP + STEP_ROWS:
+            raise ValueError(
+                f"the texture's rise under a smooth sky and the sky's lower edge lie {abs(gap) * f:.0f} px apart: "
+                "the two cues do not describe one horizon (glitter or haze over it?)"
+            )
     cols, rows, falls = refine_boundary(cand, w, (slope, intercept), threshold)
     bb, aa = np.polyfit(cols, rows, 1)
     line_rows = aa + bb * np.arange(w)
+    if seed_line is not None:
+        sea_like = float(np.mean(sea_between_glints(image, line_rows, scale)[cols.astype(int)]))
+        if sea_like < MIN_SEA_BETWEEN_GLINTS:
+            raise ValueError(
+                f"between the glints just below the textured boundary lies the sky's colour at {100.0 * (1.0 - sea_like):.0f} % "
+                "of its columns: glitter or spray covers the horizon, which is not told apart"
+            )
     foreign = float(np.mean(not_sky_above(image, line_rows, scale)[cols.astype(int)]))
     if foreign > MAX_NOT_SKY_ABOVE:
         raise ValueError(
@@ -801,7 +716,46 @@ def sea_sky_boundary(image: np.ndarray, threshold_px: float | None = None, seed:
         )
     open_sea = open_sea_columns(cand, line_rows)
     open_sea[np.setdiff1d(np.arange(w), cols.astype(int))] = False
-    return SeaSkyBoundary(cols, rows, open_sea, cand.separation, float(np.median(falls) / cand.noise), len(lines))
+    return SeaSkyBoundary(cols, rows, open_sea, cand.separation, float(np.median(falls) / cand.noise), lines_tried)
+
+
+MIN_SEA_BETWEEN_GLINTS = 0.75
+"""Smallest share of a texture-cue boundary's inlier columns whose water between the glints just
+below it is not the sky's colour (:func:`sea_between_glints`). Measured: 0.84 to 0.97 on the shared
+shore photos with glitter up to the horizon, 0.52 to 0.55 on rendered frames whose glints (40 % of
+the pixels) reach 8 px over the true horizon into the sky's colour; three quarters lies between,
+a choice on those few cases, not a calibrated bound. [-]"""
+
+
+def sea_between_glints(image: np.ndarray, line_rows: np.ndarray, scale: float = 1.0) -> np.ndarray:
+    """(W,) True where the lower quartile, over 2 to 8 px below the line and 9 columns, of each
+    pixel's grey-level distance from the sky's mean (4 to 12 px above) exceeds three times the
+    same quartile in the sky itself, and 2 grey levels: the water between the glints is not the sky.
+
+    Glitter up to the horizon is glints on sea whose own colour differs from the sky's; glints
+    scattered over the sky's colour (spray, or glitter reaching over a horizon that cannot be
+    seen) leave the quartile at the sky's, as long as they cover less than three quarters of the
+    pixels, and the textured boundary is then not the horizon.
+    """
+    h, w = image.shape[:2]
+    grey = (image if image.ndim == 2 else cv2.cvtColor(image, cv2.COLOR_BGR2GRAY)).astype(np.float32)
+    cols = np.arange(w)
+
+    def rows_at(first_px, last_px):
+        offsets = np.arange(round(first_px * scale), round(last_px * scale) + 1)
+        idx = np.clip(np.rint(line_rows[None, :] + offsets[:, None]).astype(int), 0, h - 1)
+        return grey[idx, cols[None, :]]
+
+    sky, below = rows_at(-12, -4), rows_at(2, 8)
+    level = cv2.blur(sky.mean(axis=0, keepdims=True), (9, 1), borderType=cv2.BORDER_REPLICATE)
+
+    def departure(block):
+        # the quartile over the rows and a 9-column window
+        d = np.abs(block - level)
+        stacked = np.stack([np.roll(d, k, axis=1) for k in range(-4, 5)], axis=0)
+        return np.percentile(stacked.reshape(-1, w), 25.0, axis=0)
+
+    return departure(below) > np.maximum(3.0 * departure(sky), 2.0)
 
 
 MAX_NOT_SKY_ABOVE = 0.15

@@ -59,9 +59,10 @@ def test_each_shared_photo_is_found_on_its_annotated_horizon_or_refused_with_a_r
 @needs_photos
 def test_most_shared_photos_are_found_within_their_tolerance():
     within = sum(1 for e in ANNOTATIONS["photos"] if _found_within(e))
-    # measured (make bench-photos): 23 of 31 within 3 px, all of them within 2.3 px, 8 refused
-    # (glitter, and a line drawn over the source image); the issue's goal is 90 % within 3 px
-    assert within >= 23
+    # measured (make bench-photos): 24 of 31 within 3 px, 1 within 3.9 px (glitter, whose reading
+    # by eye is uncertain), 6 refused (glitter, and a line drawn over the source image); the
+    # issue's goal is 90 % within 3 px
+    assert within >= 24
 
 
 def _found_within(entry) -> bool:
@@ -161,6 +162,36 @@ def test_glitter_below_the_horizon_does_not_pull_the_line():
     sparkle = below & (rng.random((300, 400)) < 0.04)
     image[sparkle] = 255
     assert _found_or_refused(image, shot)[0] == "found"
+
+
+def _glints(shot, seed, from_px, bright=0.3, dark=0.2):
+    """The frame with glints from ``from_px`` below the true horizon (negative: above it) down:
+    ``bright`` of those pixels at the full level, ``dark`` at a dark one."""
+    u = np.random.default_rng(seed).random((300, 400))
+    image = shot.image.copy()
+    below = np.arange(300)[:, None] > shot.truth.rows_px[None, :] + from_px
+    image[below & (u < bright)] = 255
+    image[below & (u >= bright) & (u < bright + dark)] = 20
+    return image
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_glitter_up_to_the_horizon_is_found_by_its_texture_within_a_pixel(seed):
+    # half the sea's pixels glints, from the first row below the horizon: the mean brightness
+    # just below the horizon is above the sky's, so only the rise of the texture tells the line
+    shot = _shot(roll_deg=2.0 + seed, seed=seed)
+    outcome, fit = _found_or_refused(_glints(shot, seed, 0.5), shot)
+    assert outcome == "found"
+    assert math.degrees(fit.beta_rad) == pytest.approx(2.0 + seed, abs=0.3)
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2, 3, 4, 5])
+def test_glints_reaching_over_the_horizon_into_the_sky_are_refused(seed):
+    # glints over the sky's colour 8 px above the true horizon: a smooth region above a textured one,
+    # but the water between the glints is the sky's colour, so the textured edge is not the horizon
+    shot = _shot(roll_deg=2.0 + seed, seed=seed)
+    outcome, reason = _found_or_refused(_glints(shot, seed, -8.0, bright=0.3, dark=0.1), shot)
+    assert outcome == "refused"
 
 
 def test_a_hazy_low_contrast_horizon_is_found_or_refused_never_wrong():

@@ -1,0 +1,158 @@
+"""Robust straight horizons through boundary candidates: RANSAC, then trimmed least squares.
+
+The candidates are up to a few sky-to-sea steps per column, from any cue (the sky-likeness fall of
+:mod:`app.models.horizon_sea_sky`, the texture rise of :mod:`app.models.horizon_texture`).
+Columns where something covers the horizon give no inlier, so the line follows the open-sea
+stretches and runs on behind the cover. Rows and columns are pixel centres at integers, rows down.
+"""
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+RANSAC_HYPOTHESES = 300
+"""Line hypotheses drawn from pairs of candidates. [-]"""
+
+
+@dataclass(frozen=True)
+class BoundaryCandidates:
+    """Up to :data:`CANDIDATES_PER_COLUMN` sky-to-sea falls per column inside the band.
+
+    ``columns_px``, ``rows_px``: (K, W) positions (NaN where a column has fewer) [px];
+    ``fall``: the fall of the discriminant there, in units of the local sky-sea difference [-];
+    ``noise``: robust standard deviation of the discriminant's row differences in the band [-];
+    ``profile``: the smoothed discriminant of the band (rows x columns), sky 1 and sea 0 [-];
+    ``band_top_px``: the full-resolution row of the band's first row in each column [px];
+    ``separation``: the local sky and sea classes' distance in pooled standard deviations [-].
+    """
+
+    columns_px: np.ndarray
+    rows_px: np.ndarray
+    fall: np.ndarray
+    peak: np.ndarray
+    noise: float
+    profile: np.ndarray
+    band_top_px: np.ndarray
+    separation: float
+
+
+def robust_line(candidates: BoundaryCandidates, width_px: int, threshold_px: float, seed: int = 0):
+    """RANSAC over the candidates, then a trimmed least-squares line through the inliers.
+
+    Parameters
+    ----------
+    candidates : BoundaryCandidates
+    width_px : int
+        Width of the frame. [px]
+    threshold_px : float
+        Consensus distance of a candidate from a hypothesis. [px]
+    seed : int
+        Seed of the hypothesis sampling, fixed so a given image always gives the same answer.
+
+    Returns
+    -------
+    tuple of ndarray
+        (columns, rows, falls) of the inliers, at most one per column. [px, px, -]
+    """
+    ok = np.isfinite(candidates.rows_px)
+    c, r, f = candidates.columns_px[ok], candidates.rows_px[ok], candidates.fall[ok]
+    if c.size < 10:
+        raise ValueError("too few boundary candidates")
+    rng = np.random.default_rng(seed)
+    # strong falls are likelier horizon points: sample them more often
+    p = f / f.sum()
+    i = rng.choice(c.size, RANSAC_HYPOTHESES, p=p)
+    j = rng.choice(c.size, RANSAC_HYPOTHESES, p=p)
+    keep = np.abs(c[i] - c[j]) >= width_px / 6.0
+    if not np.any(keep):
+        raise ValueError("boundary candidates span too little of the width")
+    i, j = i[keep], j[keep]
+    slope = (r[j] - r[i]) / (c[j] - c[i])
+    dist = np.abs(r[None, :] - r[i, None] - slope[:, None] * (c[None, :] - c[i, None]))
+    support = np.sum((dist < threshold_px) * np.minimum(f / np.median(f), 3.0)[None, :], axis=1)
+    best = int(np.argmax(support))
+    line = (slope[best], r[i[best]] - slope[best] * c[i[best]])
+    for _ in range(4):
+        c_in, r_in, f_in = _nearest_per_column(candidates, line, threshold_px)
+        if c_in.size < 10:
+            raise ValueError("too few boundary points on one line")
+        b, a = np.polyfit(c_in, r_in, 1)
+        res = r_in - (a + b * c_in)
+        spread = 1.4826 * float(np.median(np.abs(res)))
+        keep = np.abs(res) < max(0.75, 3.5 * spread)
+        b, a = np.polyfit(c_in[keep], r_in[keep], 1)
+        line = (b, a)
+        threshold_px = max(0.75, min(threshold_px, 3.5 * spread + 0.5))
+    c_in, r_in, f_in = _nearest_per_column(candidates, line, threshold_px)
+    return c_in, r_in, f_in
+
+
+MAX_BOW = 0.004
+"""Largest sagitta over the half-width, as a share of the width, of the curve the full-frame
+refinement follows to pick its inliers: a lens's residual distortion bows the horizon by a few
+pixels, and a straight line through the bowed points is still the best straight horizon. [-]"""
+
+
+def refine_boundary(candidates: BoundaryCandidates, width_px: int, line, threshold_px: float, iterations: int = 4):
+    """Inliers of a known approximate line: each column's candidate nearest a gently bowed curve.
+
+    Parameters
+    ----------
+    candidates : BoundaryCandidates
+        Of the full frame, in a narrow band about ``line``.
+    line : tuple of float
+        (slope, intercept) of the approximate line, row = intercept + slope col. [-, px]
+    threshold_px : float
+        Distance from the curve within which a candidate is an inlier. [px]
+
+    Returns
+    -------
+    tuple of ndarray
+        (columns, rows, falls) of the inliers, at most one per column. [px, px, -]
+
+    Notes
+    -----
+    The curve is row = a + b u + c u^2 with u the column from the centre over the half-width and
+    |c| at most :data:`MAX_BOW` times the width, fitted by trimmed least squares; the
+    straight line the caller fits through the inliers is unchanged by it where the horizon is
+    straight, and follows the chord of a bowed one instead of only its middle.
+    """
+    half = (width_px - 1) / 2.0
+    slope, intercept = line
+    coef = np.array([intercept + slope * half, slope * half, 0.0])
+    thr = threshold_px
+    for _ in range(iterations):
+        c_in, r_in, f_in = _nearest_per_column(candidates, coef, thr, half)
+        if c_in.size < 10:
+            raise ValueError("too few boundary points on one line")
+        u = (c_in - half) / half
+        basis = np.column_stack([np.ones_like(u), u, u * u])
+        keep = np.ones(u.size, bool)
+        for _ in range(2):
+            coef = np.linalg.lstsq(basis[keep], r_in[keep], rcond=None)[0]
+            res = r_in - basis @ coef
+            spread = 1.4826 * float(np.median(np.abs(res[keep])))
+            keep = np.abs(res) < max(0.75, 3.5 * spread)
+        bow = MAX_BOW * width_px
+        if abs(coef[2]) > bow:
+            coef[2] = math.copysign(bow, coef[2])
+            coef[:2] = np.linalg.lstsq(basis[keep][:, :2], r_in[keep] - coef[2] * u[keep] ** 2, rcond=None)[0]
+        thr = max(0.75, min(threshold_px, 3.5 * spread + 0.5))
+    return _nearest_per_column(candidates, coef, thr, half)
+
+
+def _nearest_per_column(candidates: BoundaryCandidates, curve, threshold_px, half=None):
+    """Each column's candidate nearest the line (slope, intercept), or the curve (a, b, c) in u = (col - half) / half."""
+    if half is None:
+        slope, intercept = curve
+        ref = intercept + slope * candidates.columns_px
+    else:
+        u = (candidates.columns_px - half) / half
+        ref = curve[0] + curve[1] * u + curve[2] * u * u
+    d = np.abs(candidates.rows_px - ref)
+    d = np.where(np.isfinite(d), d, np.inf)
+    pick = np.argmin(d, axis=0)
+    cols = np.arange(d.shape[1])
+    near = d[pick, cols] < threshold_px
+    return candidates.columns_px[pick, cols][near], candidates.rows_px[pick, cols][near], candidates.fall[pick, cols][near]
