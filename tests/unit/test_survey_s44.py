@@ -129,6 +129,33 @@ def test_beam_angle_limits_match_a_brute_force_search(order, depth, share, _thet
             assert closed == pytest.approx(brute, abs=2 * (ANGLES[1] - ANGLES[0]))
 
 
+def _thu_angle_by_bisection(allowance, pitch, sr, sp, halvings=60):
+    """The widest beam angle whose 95 % THU per metre (the module's own attitude_uncertainty) stays within the
+    allowance, by plain bisection over [0, 90 deg]: slow, and independent of the secant the model uses."""
+    lo, hi = np.zeros_like(allowance), np.full_like(allowance, 0.5 * math.pi)
+    for _ in range(halvings):
+        mid = 0.5 * (lo + hi)
+        ok = m.attitude_uncertainty(1.0, mid, pitch, sr, sp).thu_95_m <= allowance
+        lo, hi = np.where(ok, mid, lo), np.where(ok, hi, mid)
+    return lo
+
+
+def test_thu_beam_angle_matches_a_bisection_on_random_plans():
+    rng = np.random.default_rng(2026)
+    n = 2000
+    sr, sp = np.exp(rng.uniform(np.log(1e-5), np.log(0.1), (2, n)))
+    pitch = rng.uniform(-0.6, 0.6, n)
+    nadir = m.attitude_uncertainty(1.0, 0.0, pitch, sr, sp).thu_95_m
+    allowance = nadir * np.exp(rng.uniform(0.01, 4.0, n))  # above the nadir radius: a limit between 0 and 90 deg
+    got = m.beam_angle_within(allowance, pitch, sr, sp)
+    want = _thu_angle_by_bisection(allowance, pitch, sr, sp)
+    assert np.all(np.isfinite(got))
+    np.testing.assert_allclose(got, want, rtol=1e-11, atol=1e-13)
+    # each element alone gives what the vectorised call gives
+    for i in rng.choice(n, 20, replace=False):
+        assert float(m.beam_angle_within(allowance[i], pitch[i], sr[i], sp[i])) == pytest.approx(got[i], rel=1e-12)
+
+
 def test_no_depth_limit_when_attitude_grows_slower_than_the_allowance():
     # Order 2 allows b = 0.023 per metre; a third of it is 0.00767, far above 1.96 tan(10 deg) 0.01 deg
     order = m.ORDERS_BY_KEY["2"]
