@@ -30,7 +30,7 @@ FORMAT_LABELS: dict[str, str] = {
 }
 
 PlausibilityCheck = Annotated[Literal["wide_fov", "non_square_pixels", "small_pixels", "focal_length_for_sensor"], EnumNames()]
-"""The checks of an imported camera (thresholds and their basis in :mod:`app.services.cameras.importer`)."""
+"""The checks of an imported camera (thresholds and their basis in :mod:`app.services.cameras.plausibility`)."""
 
 
 class ImportOptions(ApiModel):

@@ -12,12 +12,11 @@ from hypothesis import strategies as st
 
 from app.models.camera import field_of_view
 from app.schemas.camera_import import MAX_IMPORT_BYTES, ImportOptions
-from app.services.cameras.importer import (
+from app.services.cameras.importer import CameraImportError, import_cameras
+from app.services.cameras.plausibility import (
     FOV_REFUSE_DEG,
     PIXEL_ASPECT_REFUSE,
     PIXEL_REFUSE_UM,
-    CameraImportError,
-    import_cameras,
 )
 
 DATA = Path(__file__).resolve().parents[1] / "data" / "import"
