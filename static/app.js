@@ -11,7 +11,7 @@
   let lastHolder = null;
 
   // A fragment carries the figures of its first plots only; the others come from their own URL
-  // (data-src, /<page>/figures/<id>.json?<plan>) when their turn to be drawn comes.
+  // (data-src, /<page>/figures/<id>.json?<plan>), all asked for at once when the fragment arrives.
   function figureOf(el, figures) {
     const id = el.dataset.plot;
     if (figures[id] || !el.dataset.src) return Promise.resolve(figures[id]);
@@ -38,11 +38,19 @@
     return parts.map(count).join(",") + "|" + fig.data.map(function (d) { return count(d.name); }).join(",");
   }
 
-  function render(el, source, again) {
+  // The width of a plot's box: given by the caller that read every box at once (a read after a draw
+  // makes the browser lay the page out again), else read here. Resolves true when it drew.
+  function render(el, source, boxWidth, again) {
     // the angles in the unit the page's picker chose (static/units.js)
     const fig = window.optonavUnits ? window.optonavUnits.figure(source) : source;
-    const width = Math.round(el.getBoundingClientRect().width);
+    const width = boxWidth === undefined ? Math.round(el.getBoundingClientRect().width) : boxWidth;
     const known = width >= MIN_WIDTH_PX;
+    // a plot kept from the fragment before, drawn from the same figure in the same unit at the same
+    // width, already shows what this draw would (a new plan changes a few of a page's figures): it is
+    // left as it is, its box untouched
+    const drawnAs = JSON.stringify(fig) + "|" + width;
+    if (el.optonavDrawnAs === drawnAs && el._fullLayout) return Promise.resolve(false);
+    el.optonavDrawnAs = null;
     const wanted = fig.layout.meta && fig.layout.meta.plot_area_px;
     const key = el.dataset.plot + "|" + width;
     const before = settled.get(key);
@@ -81,32 +89,31 @@
       el.dataset.figureHeight = String(height);
       el.dataset.width = String(known ? width : 0);
       el.style.minHeight = height + "px";
-      // the box changed width while it was drawn (or had none yet): once more at the width it has now
-      const now = Math.round(el.getBoundingClientRect().width);
+      el.optonavDrawnAs = drawnAs;
+      // the box changed width while it was drawn (or had none yet): once more at the width it has now,
+      // as the resize observer last saw it (it sees every box after each layout, at no cost)
+      const now = el.optonavBoxWidth;
       if (!again && el.isConnected && now >= MIN_WIDTH_PX && Math.abs(now - width) > 1) {
         delete el.dataset.figureHeight;
-        return render(el, source, true);
+        return render(el, source, now, true);
       }
-      return null;
+      return true;
     });
   }
 
-  function draw(el, figures) {
-    return figureOf(el, figures).then(function (fig) {
+  function draw(el, figure, width) {
+    return figure.then(function (fig) {
       if (!fig || !el.isConnected) return null;
       if (fig.layout && fig.layout.height && !el.dataset.drawn) el.style.minHeight = fig.layout.height + "px";
       el.optonavFigure = fig;
-      return render(el, fig).then(function () {
+      return render(el, fig, width).then(function (drew) {
+        if (!drew) return false;
         // the mode bar's buttons are for the mouse: 17 plots would add 120 tab stops before the next field
         el.querySelectorAll(".modebar-btn, .modebar a").forEach(function (b) { b.setAttribute("tabindex", "-1"); });
         el.dataset.drawn = String((Number(el.dataset.drawn) || 0) + 1);
+        return true;
       });
     });
-  }
-
-  function inView(el) {
-    const r = el.getBoundingClientRect();
-    return r.bottom > 0 && r.top < window.innerHeight;
   }
 
   // A card changes width with the window and when the grid reflows (the form column collapses): each
@@ -115,15 +122,17 @@
     entries.forEach(function (entry) {
       const el = entry.target;
       const width = Math.round(el.getBoundingClientRect().width);
+      el.optonavBoxWidth = width;
       if (!el.isConnected || !el.dataset.drawn || !el.optonavFigure || Math.abs(Number(el.dataset.width) - width) <= 1) return;
       delete el.dataset.figureHeight;
-      render(el, el.optonavFigure);
+      render(el, el.optonavFigure, width);
     });
   }) : null;
 
   // Every plot shows a "Drawing…" box of its figure's height until it is drawn (templates/_macros.html).
   // Plots in view are drawn first; the others follow one at a time, yielding to the browser between
-  // them, and at each step a plot the user has scrolled to goes before the rest of the queue.
+  // them, and at each step a plot the user has scrolled to goes before the rest of the queue. Every
+  // figure is asked for at once, those in view first, so they arrive while the first plots are drawn.
   // body[data-plots-drawn-at] marks the plots in view drawn, body[data-all-plots-drawn-at] all of them.
   function drawPlots(root) {
     const holder = root.querySelector("#figures") || document.getElementById("figures");
@@ -135,9 +144,19 @@
     const mine = ++generation;
     const all = Array.from(root.querySelectorAll("[data-plot]"));
     if (resizer) all.forEach(function (el) { resizer.observe(el); });
+    // every box read in one go, before anything is drawn: one layout of the page
+    // (and where they are as the page scrolls, from how far it has scrolled since)
+    const boxes = new Map(all.map(function (el) { return [el, el.getBoundingClientRect()]; }));
+    const scrolled = window.scrollY;
+    const inView = function (el) {
+      const r = boxes.get(el), by = window.scrollY - scrolled;
+      return r.bottom - by > 0 && r.top - by < window.innerHeight;
+    };
+    const widthOf = function (el) { return Math.round(boxes.get(el).width); };
     const first = all.filter(inView);
     const rest = all.filter(function (el) { return first.indexOf(el) < 0; });
-    Promise.all(first.map(function (el) { return draw(el, figures); })).then(function () {
+    const asked = new Map(first.concat(rest).map(function (el) { return [el, figureOf(el, figures)]; }));
+    Promise.all(first.map(function (el) { return draw(el, asked.get(el), widthOf(el)); })).then(function () {
       if (mine !== generation) return;
       document.body.dataset.plotsDrawnAt = String(performance.now());
       (function next() {
@@ -145,7 +164,8 @@
         if (!rest.length) { document.body.dataset.allPlotsDrawnAt = String(performance.now()); return; }
         const seen = rest.findIndex(inView);
         const el = rest.splice(seen < 0 ? 0 : seen, 1)[0];
-        draw(el, figures).then(function () { setTimeout(next, 0); });
+        // after a draw the browser shows it before the next; a plot left as it was goes straight on
+        draw(el, asked.get(el), widthOf(el)).then(function (drew) { if (drew) setTimeout(next, 0); else next(); });
       })();
     });
   }
@@ -254,9 +274,9 @@
 
   // Another angle unit picked: every drawn plot again in it.
   document.addEventListener("optonav:units", function () {
-    document.querySelectorAll("[data-plot]").forEach(function (el) {
-      if (el.dataset.drawn && el.optonavFigure) render(el, el.optonavFigure);
-    });
+    const drawn = Array.from(document.querySelectorAll("[data-plot]")).filter(function (el) { return el.dataset.drawn && el.optonavFigure; });
+    const widths = drawn.map(function (el) { return Math.round(el.getBoundingClientRect().width); });
+    drawn.forEach(function (el, i) { render(el, el.optonavFigure, widths[i]); });
   });
 
   document.addEventListener("DOMContentLoaded", function () {
@@ -283,16 +303,45 @@
     if (form && form.querySelectorAll) form.querySelectorAll(".field-error").forEach(function (el) { el.textContent = ""; });
   });
 
-  // The old plots are purged before htmx swaps the results: htmx walks every removed element to
-  // clean it up, and thousands of SVG nodes per plot made that walk the slowest part of an update.
+  // A swap keeps the drawn plots: each goes into the new fragment in the place of its namesake, where
+  // plotly.js redraws it from the plot it already has (Plotly.react on a drawn plot keeps its frame,
+  // axes and mode bar), and not at all when its figure did not change. Before the swap each drawn plot
+  // leaves an empty box of its own in its place: htmx walks every removed element to clean it up, and
+  // thousands of SVG nodes per plot made that walk the slowest part of an update.
+  const kept = new Map();
+
   document.addEventListener("htmx:beforeSwap", function (event) {
     const target = event.detail.target;
-    if (!target || !target.querySelectorAll || !window.Plotly) return;
-    target.querySelectorAll("[data-plot]").forEach(function (el) { window.Plotly.purge(el); });
+    if (!target || !target.querySelectorAll || !window.Plotly || event.detail.shouldSwap === false) return;
+    target.querySelectorAll("[data-plot]").forEach(function (el) {
+      if (!el._fullLayout) return;
+      const old = kept.get(el.dataset.plot);
+      if (old && old !== el) window.Plotly.purge(old);
+      kept.set(el.dataset.plot, el);
+      el.replaceWith(el.cloneNode(false));
+    });
   });
 
-  document.addEventListener("htmx:afterSettle", function (event) {
+  function adopt(root) {
+    root.querySelectorAll("[data-plot]").forEach(function (box) {
+      const el = kept.get(box.dataset.plot);
+      if (!el || el === box) return;
+      kept.delete(box.dataset.plot);
+      ["aria-label", "role", "data-src", "data-height"].forEach(function (name) {
+        if (box.hasAttribute(name)) el.setAttribute(name, box.getAttribute(name));
+        else el.removeAttribute(name);
+      });
+      box.replaceWith(el);
+    });
+    kept.forEach(function (el) { window.Plotly.purge(el); });
+    kept.clear();
+  }
+
+  // Drawn as soon as the fragment is in, not when htmx settles it (a task later, after other scripts' work).
+  document.addEventListener("htmx:afterSwap", function (event) {
     const target = event.detail.target;
-    if (target && target.querySelector && target.querySelector("[data-plot]")) drawPlots(target);
+    if (!target || !target.querySelector || !target.querySelector("[data-plot]")) return;
+    adopt(target);
+    drawPlots(target);
   });
 })();
