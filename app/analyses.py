@@ -382,6 +382,7 @@ BEARING = Analysis(
         appendix=(".plots", ".discrepancies", ".camera-source"),
     ),
     context=_cameras,
+    plots_optional=True,
     key_sections=("summary", "position_fix", "camera"),
     parts=(
         Part(
@@ -436,6 +437,7 @@ CELESTIAL = Analysis(
     validation_papers=("bobkiewicz",),
     report=ReportParts(first=(".key-numbers", "p.verdict", ".advice"), appendix=(".plots", ".discrepancies", ".calculator")),
     context=_cameras,
+    plots_optional=True,
     key_sections=("verdict", "budget", "reduction", "camera"),
     parts=(
         Part(

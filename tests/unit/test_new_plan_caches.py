@@ -130,7 +130,7 @@ def test_what_the_caches_hold_is_read_only(catalog):
 
 @pytest.mark.parametrize(
     ("analysis", "plans"),
-    [(a, plans) for a, plans in ((BY_NAME["horizon"], HORIZON),) if a.plots_optional],
+    [(BY_NAME[name], plans) for name, plans in (("horizon", HORIZON), ("bearing", BEARING), ("celestial", CELESTIAL))],
     ids=lambda v: getattr(v, "name", ""),
 )
 def test_a_result_without_plots_is_the_whole_result_less_its_plots(catalog, analysis, plans):
@@ -139,7 +139,7 @@ def test_a_result_without_plots_is_the_whole_result_less_its_plots(catalog, anal
     for plan in plans:
         bare_first = analysis.run(catalog, analysis.request(**plan), plots=False)
         whole = analysis.run(catalog, analysis.request(**plan))
-        assert whole.plots and not bare_first.plots
+        assert analysis.plots_optional and whole.plots and not bare_first.plots
         assert bare_first.model_dump_json() == without_plots(whole).model_dump_json(), plan
         _empty_caches()
         whole_first = analysis.run(catalog, analysis.request(**plan))

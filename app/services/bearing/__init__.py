@@ -7,6 +7,7 @@ Naus 2019 eq. (13) for the same authors' horizon analysis. The paper states neit
 """
 
 import math
+from dataclasses import replace
 
 import numpy as np
 import orjson
@@ -265,7 +266,9 @@ def _read_only(*arrays: np.ndarray) -> tuple[np.ndarray, ...]:
     return arrays
 
 
-def analysis(catalog: CameraCatalog, req: s.BearingAnalysisRequest) -> s.BearingAnalysisResult:
+def analysis(catalog: CameraCatalog, req: s.BearingAnalysisRequest, plots: bool = True) -> s.BearingAnalysisResult:
+    """The whole horizontal-angle plan. ``plots=False`` leaves the plot and map lists empty and skips the accuracy map's
+    grid, which only they draw: the JSON API without ``include=plots``."""
     st = setup(catalog, req)
     ox, oy = req.observer_x_m, req.observer_y_m
     pair: Pair = ((req.z1_x_m, req.z1_y_m), (req.z2_x_m, req.z2_y_m))
@@ -279,8 +282,6 @@ def analysis(catalog: CameraCatalog, req: s.BearingAnalysisRequest) -> s.Bearing
         fix = position_fix_of(st, marks, ox, oy, req.heading_deg, req.angle_correlation)
     except InputError as exc:
         fix_problem = exc.msg
-    x0, x1, y0, y1 = _map_bounds([*pair, (ox, oy)])
-    grid = compute_map(st, pair, req.heading_deg, np.linspace(x0, x1, req.map_points), np.linspace(y0, y1, req.map_points))
     zoom = focal_range_mm(catalog, req.camera)
     fs, best_f = _FOCAL_SWEEPS.get_or_compute(
         (st, pair, ox, oy, zoom), lambda: _read_only(*bearing_plots.focal_sweep(st, pair, ox, oy, zoom))
@@ -305,11 +306,17 @@ def analysis(catalog: CameraCatalog, req: s.BearingAnalysisRequest) -> s.Bearing
         marks=marks,
         sweep=heading,
         fix=fix,
-        grid=grid,
+        grid=None,
         focal_sweep_mm=fs,
         focal_best_m_alpha_deg=best_f,
         zoom=zoom,
     )
+    line_plots, maps = [], []
+    if plots:
+        x0, x1, y0, y1 = _map_bounds([*pair, (ox, oy)])
+        xs, ys = np.linspace(x0, x1, req.map_points), np.linspace(y0, y1, req.map_points)
+        drawn = replace(ctx, grid=compute_map(st, pair, req.heading_deg, xs, ys))
+        line_plots, maps = bearing_plots.plots(drawn), bearing_plots.maps(drawn)
     return s.BearingAnalysisResult(
         camera=camera_summary(catalog, req.camera, st.camera),
         summary=summary,
@@ -317,8 +324,8 @@ def analysis(catalog: CameraCatalog, req: s.BearingAnalysisRequest) -> s.Bearing
         heading_sweep=heading,
         position_fix=fix,
         position_fix_problem=fix_problem,
-        plots=bearing_plots.plots(ctx),
-        maps=bearing_plots.maps(ctx),
+        plots=line_plots,
+        maps=maps,
         recommendations=bearing_advice.recommendations(ctx, key, summary),
         discrepancies=bearing_advice.discrepancies(ctx),
     )

@@ -29,7 +29,8 @@ class PlotInputs:
     marks: list[tuple[float, float]]
     sweep: s.HeadingSweepResult
     fix: s.PositionFixResult | None
-    grid: MapGrid
+    grid: MapGrid | None
+    """m_alpha over the plan view at the plan's heading, which only the accuracy map draws: None for the words alone."""
     focal_sweep_mm: np.ndarray
     focal_best_m_alpha_deg: np.ndarray
     zoom: tuple[float, float] | None

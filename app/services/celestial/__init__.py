@@ -418,7 +418,9 @@ def _calculator(camera: PinholeCamera, req: s.CelestialAnalysisRequest, budget: 
     )
 
 
-def analysis(catalog: CameraCatalog, req: s.CelestialAnalysisRequest) -> s.CelestialAnalysisResult:
+def analysis(catalog: CameraCatalog, req: s.CelestialAnalysisRequest, plots: bool = True) -> s.CelestialAnalysisResult:
+    """The whole star-altitude plan. ``plots=False`` leaves the plot and map lists empty: the JSON API without
+    ``include=plots``."""
     camera = camera_of(catalog, req)
     budget, b = _budget(camera, req)
     red = geo.observed_altitude(
@@ -438,8 +440,8 @@ def analysis(catalog: CameraCatalog, req: s.CelestialAnalysisRequest) -> s.Celes
         reduction=reduction,
         calculator=_calculator(camera, req, budget),
         verdict=celestial_advice.verdict(budget),
-        plots=celestial_plots.plots(camera, req, budget, reduction),
-        maps=_maps(camera, req),
+        plots=celestial_plots.plots(camera, req, budget, reduction) if plots else [],
+        maps=_maps(camera, req) if plots else [],
         recommendations=celestial_advice.recommendations(req, budget),
         discrepancies=celestial_advice.discrepancies(camera, req),
     )
