@@ -30,7 +30,7 @@ frame well under a second on two cores:
 Where no region-model line has such a step (sun glitter up to the horizon makes the sea just
 below it brighter than the sky in places), the texture cue of :mod:`app.models.horizon_texture`
 seeds the same full-frame refinement, and the boundary is kept only where both cues agree and
-the water between the glints below it is not the sky's colour (:func:`sea_between_glints`).
+the water between the glints below it is not the sky's colour (:func:`water_contrast`).
 
 :func:`open_sea_columns` then says in which columns the fitted line really has sky above and sea
 below, the figure the quality gates of :mod:`app.models.horizon_detect` read.
@@ -47,7 +47,7 @@ import numpy as np
 
 from app.models.horizon_edges import _refine, _smooth_columns
 from app.models.horizon_robust_fit import MAX_BOW, BoundaryCandidates, refine_boundary, robust_line
-from app.models.horizon_texture import STEP_ROWS, texture_line
+from app.models.horizon_texture import STEP_ROWS, first_departure_rows, texture_line
 
 COARSE_WIDTH_PX = 128
 """Width of the copy the region model searches. [px]"""
@@ -652,8 +652,7 @@ def sea_sky_boundary(image: np.ndarray, threshold_px: float | None = None, seed:
         raise ValueError(
             f"no straight boundary with sky above and sea below: at best over {100.0 * best_open:.0f} % of the width"
         )
-    boundary = _on_frame(image, seed_line.slope, seed_line.intercept, factor, threshold, coarse, scale, len(lines), seed_line)
-    return replace(boundary, separation=max(boundary.separation, seed_line.separation))
+    return _texture_on_frame(image, seed_line, factor, threshold, scale, len(lines), seed)
 
 
 MIN_TEXTURE_COLUMNS = 0.5
@@ -672,13 +671,8 @@ def _to_frame(b: float, a: float, factor: float) -> tuple[float, float]:
     return b, (a + b * (0.5 / factor - 0.5) + 0.5) * factor - 0.5
 
 
-def _on_frame(image, b, a, factor, threshold, coarse, scale, lines_tried, seed_line=None) -> "SeaSkyBoundary":
-    """The search copy's line row = a + b col refined on the full frame and judged.
-
-    With ``seed_line``, the texture cue's line, the band's candidates are first searched by RANSAC
-    (the texture rises where the glints start, a few rows from the sky's edge), and the result must
-    agree with the texture line within :data:`MAX_CUE_GAP`.
-    """
+def _on_frame(image, b, a, factor, threshold, coarse, scale, lines_tried) -> "SeaSkyBoundary":
+    """The search copy's line row = a + b col refined on the full frame and judged."""
     h, w = image.shape[:2]
     f = float(factor)
     slope, intercept = _to_frame(b, a, f)
@@ -689,73 +683,127 @@ def _on_frame(image, b, a, factor, threshold, coarse, scale, lines_tried, seed_l
         band_px=max(2.0 * threshold, 1.5 * f) + MAX_BOW * w,
     )
     cand = _boundary_points_in_strip(image, fine, coarse.scaled(f, h, w), scale)
-    if seed_line is not None:
-        cols, rows, _ = robust_line(cand, w, threshold)
-        gap = float(np.median(rows - (intercept + slope * cols)) / f)
-        slope, intercept = np.polyfit(cols, rows, 1)
-        if not -MAX_CUE_GAP <= gap <= MAX_CUE_GAP + STEP_ROWS:
-            raise ValueError(
-                f"the texture's rise under a smooth sky and the sky's lower edge lie {abs(gap) * f:.0f} px apart: "
-                "the two cues do not describe one horizon (glitter or haze over it?)"
-            )
     cols, rows, falls = refine_boundary(cand, w, (slope, intercept), threshold)
+    line_rows = _sky_over_line(image, cols, rows, scale)
+    open_sea = open_sea_columns(cand, line_rows)
+    open_sea[np.setdiff1d(np.arange(w), cols.astype(int))] = False
+    return SeaSkyBoundary(cols, rows, open_sea, cand.separation, float(np.median(falls) / cand.noise), lines_tried)
+
+
+def _sky_over_line(image, cols, rows, scale) -> np.ndarray:
+    """The fitted line's row in every column, or ValueError where what lies just above it is not
+    the sky higher up (:func:`not_sky_above`) in more than :data:`MAX_NOT_SKY_ABOVE` of its columns."""
+    w = image.shape[1]
     bb, aa = np.polyfit(cols, rows, 1)
     line_rows = aa + bb * np.arange(w)
-    if seed_line is not None:
-        sea_like = float(np.mean(sea_between_glints(image, line_rows, scale)[cols.astype(int)]))
-        if sea_like < MIN_SEA_BETWEEN_GLINTS:
-            raise ValueError(
-                f"between the glints just below the textured boundary lies the sky's colour at {100.0 * (1.0 - sea_like):.0f} % "
-                "of its columns: glitter or spray covers the horizon, which is not told apart"
-            )
     foreign = float(np.mean(not_sky_above(image, line_rows, scale)[cols.astype(int)]))
     if foreign > MAX_NOT_SKY_ABOVE:
         raise ValueError(
             f"at {100.0 * foreign:.0f} % of the boundary's columns what lies just above it is not the sky higher up "
             "(a band of glitter or haze over the sea?): that boundary is not the horizon"
         )
-    open_sea = open_sea_columns(cand, line_rows)
-    open_sea[np.setdiff1d(np.arange(w), cols.astype(int))] = False
-    return SeaSkyBoundary(cols, rows, open_sea, cand.separation, float(np.median(falls) / cand.noise), lines_tried)
+    return line_rows
+
+
+def _texture_on_frame(image, seed_line, factor, threshold, scale, lines_tried, seed=0) -> "SeaSkyBoundary":
+    """The texture cue's line refined on the full frame: each column's first departure from the sky
+    (:func:`app.models.horizon_texture.first_departure_rows`), RANSAC and the bowed-curve fit over
+    them, kept where the cues agree within :data:`MAX_CUE_GAP` and the water between the glints
+    below is not the sky's colour (:func:`water_contrast`)."""
+    h, w = image.shape[:2]
+    f = float(factor)
+    slope, intercept = _to_frame(seed_line.slope, seed_line.intercept, f)
+    cols = np.arange(w)
+    seed_rows = intercept + slope * cols
+    water, sky_noise = water_contrast(image, seed_rows, scale)
+    _sea_between_glints_or_raise(water > np.maximum(3.0 * sky_noise, 2.0), cols)
+    # the sky stops where the far sea's water starts, which may be a band of dark water above the
+    # first glints: a pixel is sea from half the water's departure from the sky, not half the glints'
+    contrast = np.maximum(cv2.blur(water[None].astype(np.float32), (65, 1), borderType=cv2.BORDER_REPLICATE)[0], 3.0)
+    first = first_departure_rows(image, seed_rows, contrast, scale)
+    found = np.isfinite(first)
+    cand = BoundaryCandidates(
+        columns_px=cols[None].astype(float),
+        rows_px=first[None],
+        fall=np.where(found, contrast, 0.0)[None],
+        peak=np.zeros((1, w), int),
+        noise=1.0,
+        profile=np.zeros((1, w)),
+        band_top_px=np.zeros(w),
+        separation=seed_line.separation,
+    )
+    c_in, r_in, _ = robust_line(cand, w, threshold, seed)
+    gap = float(np.median(r_in - seed_rows[c_in.astype(int)]) / f)
+    if abs(gap) > MAX_CUE_GAP + STEP_ROWS:
+        raise ValueError(
+            f"the texture's rise under a smooth sky and the sky's lower edge lie {abs(gap) * f:.0f} px apart: "
+            "the two cues do not describe one horizon (glitter or haze over it?)"
+        )
+    b, a = np.polyfit(c_in, r_in, 1)
+    c_in, r_in, _ = refine_boundary(cand, w, (b, a), threshold)
+    line_rows = _sky_over_line(image, c_in, r_in, scale)
+    water, sky_noise = water_contrast(image, line_rows, scale)
+    sea = water > np.maximum(3.0 * sky_noise, 2.0)
+    _sea_between_glints_or_raise(sea, c_in.astype(int))
+    open_sea = np.zeros(w, bool)
+    open_sea[c_in.astype(int)] = sea[c_in.astype(int)]
+    snr = float(np.median(water[c_in.astype(int)] / np.maximum(sky_noise[c_in.astype(int)], 0.5)))
+    return SeaSkyBoundary(c_in, r_in, open_sea, seed_line.separation, snr, lines_tried)
+
+
+def _sea_between_glints_or_raise(sea: np.ndarray, cols: np.ndarray) -> None:
+    share = float(np.mean(sea[cols]))
+    if share < MIN_SEA_BETWEEN_GLINTS:
+        raise ValueError(
+            f"between the glints just below the textured boundary lies the sky's colour at {100.0 * (1.0 - share):.0f} % "
+            "of its columns: glitter or spray covers the horizon, which is not told apart"
+        )
 
 
 MIN_SEA_BETWEEN_GLINTS = 0.75
 """Smallest share of a texture-cue boundary's inlier columns whose water between the glints just
-below it is not the sky's colour (:func:`sea_between_glints`). Measured: 0.84 to 0.97 on the shared
+below it is not the sky's colour (:func:`water_contrast`). Measured: 0.84 to 0.97 on the shared
 shore photos with glitter up to the horizon, 0.52 to 0.55 on rendered frames whose glints (40 % of
 the pixels) reach 8 px over the true horizon into the sky's colour; three quarters lies between,
 a choice on those few cases, not a calibrated bound. [-]"""
 
 
-def sea_between_glints(image: np.ndarray, line_rows: np.ndarray, scale: float = 1.0) -> np.ndarray:
-    """(W,) True where the lower quartile, over 2 to 8 px below the line and 9 columns, of each
-    pixel's grey-level distance from the sky's mean (4 to 12 px above) exceeds three times the
-    same quartile in the sky itself, and 2 grey levels: the water between the glints is not the sky.
+def water_contrast(image: np.ndarray, line_rows: np.ndarray, scale: float = 1.0) -> tuple[np.ndarray, np.ndarray]:
+    """Per column, how far the water between the glints just below a line is from the sky above it.
 
-    Glitter up to the horizon is glints on sea whose own colour differs from the sky's; glints
-    scattered over the sky's colour (spray, or glitter reaching over a horizon that cannot be
-    seen) leave the quartile at the sky's, as long as they cover less than three quarters of the
-    pixels, and the textured boundary is then not the horizon.
+    Returns
+    -------
+    tuple of ndarray
+        (W,) the lower quartile, over 2 to 8 px below the line and 9 columns, of each pixel's colour
+        distance from the sky's mean (4 to 12 px above), and (W,) the same quartile in the sky
+        itself (its noise). [image units]
+
+    Notes
+    -----
+    Glints are the brighter (or darker) pixels; the lower quartile is the water between them as
+    long as they cover less than three quarters of the pixels. Glitter up to the horizon is glints
+    on sea whose own colour differs from the sky's; glints scattered over the sky's colour (spray,
+    or glitter reaching over a horizon that cannot be seen) leave the quartile at the sky's.
     """
     h, w = image.shape[:2]
-    grey = (image if image.ndim == 2 else cv2.cvtColor(image, cv2.COLOR_BGR2GRAY)).astype(np.float32)
+    pix = image.reshape(h, w, -1).astype(np.float32)
     cols = np.arange(w)
 
     def rows_at(first_px, last_px):
         offsets = np.arange(round(first_px * scale), round(last_px * scale) + 1)
         idx = np.clip(np.rint(line_rows[None, :] + offsets[:, None]).astype(int), 0, h - 1)
-        return grey[idx, cols[None, :]]
+        return pix[idx, cols[None, :]]
 
     sky, below = rows_at(-12, -4), rows_at(2, 8)
-    level = cv2.blur(sky.mean(axis=0, keepdims=True), (9, 1), borderType=cv2.BORDER_REPLICATE)
+    level = cv2.blur(sky.mean(axis=0)[None], (9, 1), borderType=cv2.BORDER_REPLICATE).reshape(w, -1)
 
-    def departure(block):
-        # the quartile over the rows and a 9-column window
-        d = np.abs(block - level)
+    def quartile(block):
+        # over the rows and a 9-column window
+        d = np.linalg.norm(block - level[None], axis=2)
         stacked = np.stack([np.roll(d, k, axis=1) for k in range(-4, 5)], axis=0)
         return np.percentile(stacked.reshape(-1, w), 25.0, axis=0)
 
-    return departure(below) > np.maximum(3.0 * departure(sky), 2.0)
+    return quartile(below), quartile(sky)
 
 
 MAX_NOT_SKY_ABOVE = 0.15
@@ -802,7 +850,13 @@ def _boundary_points_in_strip(image: np.ndarray, line: RegionLine, coarse: Coars
     top, bottom = max(0, int(ends.min() - margin)), min(h, int(math.ceil(ends.max() + margin)) + 1)
     strip = replace(line, centre_row_px=line.centre_row_px - top)
     cand = boundary_points(
-        with_texture(image[top:bottom]), strip, smooth_px=scale, profile_kind="sky", coarse=coarse, top_px=top, scale=scale
+        with_texture(image[top:bottom]),
+        strip,
+        smooth_px=scale,
+        profile_kind="sky",
+        coarse=coarse,
+        top_px=top,
+        scale=scale,
     )
     return replace(cand, rows_px=cand.rows_px + top, band_top_px=cand.band_top_px + top)
 

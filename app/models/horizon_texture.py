@@ -20,6 +20,7 @@ and refuses where the two cues disagree (:func:`app.models.horizon_sea_sky.sea_s
 
 from dataclasses import dataclass
 
+import cv2
 import numpy as np
 
 from app.models.horizon_robust_fit import BoundaryCandidates, robust_line
@@ -152,3 +153,66 @@ def _beside(log_tex: np.ndarray, line_rows: np.ndarray, sign: int) -> np.ndarray
     first = np.rint(line_rows).astype(int) + (-STEP_ROWS - 1 if sign < 0 else 1)
     idx = np.clip(first[None, :] + np.arange(STEP_ROWS)[:, None], 0, h - 1)
     return log_tex[idx, np.arange(wg)[None, :]].mean(axis=0)
+
+
+SKY_FIT_ROWS = (28, 12)
+"""Rows above the seed line, from the first to the second, to which each column's sky colour is
+fitted as a straight line in the row (the sky brightens towards the horizon). [px at 1080 rows]"""
+SEARCH_ROWS = (16, 10)
+"""Rows above and below the seed line in which the first departure from the sky is looked for. [px at 1080 rows]"""
+
+
+def first_departure_rows(image: np.ndarray, seed_rows_px: np.ndarray, contrast: np.ndarray, scale: float = 1.0) -> np.ndarray:
+    """Per column, where the sky stops going down: its colour first departs from the sky's by half
+    the water's contrast, and stays so for two more rows.
+
+    Parameters
+    ----------
+    image : ndarray
+        (H, W) grey or (H, W, C) colour frame.
+    seed_rows_px : ndarray
+        (W,) the texture cue's line on the frame. [px]
+    contrast : ndarray
+        (W,) the water's departure from the sky (:func:`app.models.horizon_sea_sky.water_contrast`). [image units]
+    scale : float
+        :func:`app.models.horizon_sea_sky.pixel_scale` of the frame. [-]
+
+    Returns
+    -------
+    ndarray
+        (W,) the boundary row, half-way between the last sky row and the first sea row by linear
+        interpolation of the departure (NaN where none departs in reach). [px]
+
+    Notes
+    -----
+    Each row is averaged over 9 columns first. The sky is extrapolated from a straight-line fit of
+    its colour over :data:`SKY_FIT_ROWS` above the seed, so the brightening of a hazy sky towards
+    the horizon is not a departure. The water between the glints, or a band of dark far sea above
+    the first glints, departs by the contrast; the glints by more.
+    """
+    h, w = image.shape[:2]
+    pix = cv2.blur(image.reshape(h, w, -1).astype(np.float32), (9, 1), borderType=cv2.BORDER_REPLICATE).reshape(h, w, -1)
+    cols = np.arange(w)
+    offsets = np.arange(-round(SKY_FIT_ROWS[0] * scale), round(SEARCH_ROWS[1] * scale) + 1)
+    base = np.rint(seed_rows_px).astype(int)
+    idx = np.clip(base[None, :] + offsets[:, None], 0, h - 1)
+    block = pix[idx, cols[None, :]]  # (R, W, C)
+    fit = offsets <= -round(SKY_FIT_ROWS[1] * scale)
+    x = offsets[fit].astype(np.float32)
+    xm = x.mean()
+    ys = block[fit]
+    slope = ((x - xm)[:, None, None] * (ys - ys.mean(axis=0))).sum(axis=0) / ((x - xm) ** 2).sum()
+    sky = ys.mean(axis=0)[None] + slope[None] * (offsets[:, None, None] - xm)
+    d = np.linalg.norm(block - sky, axis=2)  # (R, W)
+    search = offsets >= -round(SEARCH_ROWS[0] * scale)
+    half = 0.5 * contrast[None, :]
+    over = d > half
+    run = over[2:] & over[1:-1] & over[:-2]
+    run = np.concatenate([run, np.zeros((2, w), bool)], axis=0) & search[:, None]
+    run[0] = False
+    any_run = run.any(axis=0)
+    first = np.argmax(run, axis=0)
+    d0, d1 = d[first - 1, cols], d[first, cols]
+    frac = np.clip((half[0] - d0) / np.maximum(d1 - d0, 1e-6), 0.0, 1.0)
+    # the crossing between the last sky row and the first sea row
+    return np.where(any_run, base + offsets[first - 1] + frac, np.nan)

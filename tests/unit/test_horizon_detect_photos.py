@@ -59,9 +59,9 @@ def test_each_shared_photo_is_found_on_its_annotated_horizon_or_refused_with_a_r
 @needs_photos
 def test_most_shared_photos_are_found_within_their_tolerance():
     within = sum(1 for e in ANNOTATIONS["photos"] if _found_within(e))
-    # measured (make bench-photos): 24 of 31 within 3 px, 1 within 3.9 px (glitter, whose reading
-    # by eye is uncertain), 6 refused (glitter, and a line drawn over the source image); the
-    # issue's goal is 90 % within 3 px
+    # measured (make bench-photos): 24 of 31 within 3 px (v22, glitter up to the horizon, 1.4 px
+    # from its re-read annotation), 7 refused (glitter under haze, and a line drawn over the
+    # source image); the goal is 90 % within 3 px
     assert within >= 24
 
 
