@@ -283,13 +283,16 @@ def _at_beta(camera: PinholeCamera, zoom, req: s.HorizonAnalysisRequest, slopes:
         sweep = slope_error_curve(camera, req, req.beta_deg, focal_length_mm=slopes.focal_sweep).total
         f_best = float(slopes.focal_sweep[np.argmin(sweep)]) if slopes.is_zoom else camera.focal_length_mm
         rotated = slope_error_curve(camera, req, req.beta_deg, rotation_deg=slopes.rotation.rotation_deg).total
+        key = _mean_error(camera, req, req.beta_deg)
+        # the best focal length is often the one in use (the long end of a zoom): its m_beta is then the key's
+        best = camera.with_focal_length(f_best)
         return _AtBeta(
-            key=_mean_error(camera, req, req.beta_deg),
+            key=key,
             monte_carlo_m_beta_deg=slope_monte_carlo_deg(camera, req, req.beta_deg, ANALYSIS_MC_SAMPLES, 0),
             sweep_m_beta=_frozen(sweep),
             rotated_m_beta_deg=float(np.degrees(rotated)),
             best_focal_length_mm=f_best,
-            best_focal_m_beta_deg=_mean_error(camera.with_focal_length(f_best), req, req.beta_deg).m_beta_deg,
+            best_focal_m_beta_deg=key.m_beta_deg if best == camera else _mean_error(best, req, req.beta_deg).m_beta_deg,
         )
 
     key = _slope_key(camera, zoom, req, "beta_max_deg", "beta_points", "beta_deg")

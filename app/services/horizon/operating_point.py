@@ -415,25 +415,29 @@ def allowed_sigma_deg(order: sm.SurveyOrder, req) -> float | None:
     return req.budget_share / one if one > 0 else None
 
 
-def _candidate(f: float, psi_deg: float, heights: np.ndarray, ok: np.ndarray, roll: np.ndarray, pitch: np.ndarray) -> s.Candidate:
-    if not ok.any():
-        return s.Candidate(
+def _candidates(
+    focals: np.ndarray, rotations: list[float], heights: np.ndarray, ok: np.ndarray, roll: np.ndarray, pitch: np.ndarray
+) -> list[s.Candidate]:
+    """Per rotation and focal length (the first two axes of ``ok``, ``roll`` and ``pitch``), the lowest and highest
+    height of ``heights`` that fits, with roll and pitch sigma at the lowest; Nones where none fits."""
+    fits = ok.any(axis=-1)
+    first = np.argmax(ok, axis=-1)
+    last = ok.shape[-1] - 1 - np.argmax(ok[..., ::-1], axis=-1)
+    low, high = heights[first].tolist(), heights[last].tolist()
+    roll_deg = np.degrees(np.take_along_axis(roll, first[..., None], axis=-1)[..., 0]).tolist()
+    pitch_deg = np.degrees(np.take_along_axis(pitch, first[..., None], axis=-1)[..., 0]).tolist()
+    return [
+        s.Candidate(
             focal_length_mm=f,
             rotation_deg=psi_deg,
-            min_height_m=None,
-            max_height_m=None,
-            roll_sigma_deg=None,
-            pitch_sigma_deg=None,
+            min_height_m=low[r][i] if fits[r, i] else None,
+            max_height_m=high[r][i] if fits[r, i] else None,
+            roll_sigma_deg=roll_deg[r][i] if fits[r, i] else None,
+            pitch_sigma_deg=pitch_deg[r][i] if fits[r, i] else None,
         )
-    i, j = int(np.argmax(ok)), len(ok) - 1 - int(np.argmax(ok[::-1]))
-    return s.Candidate(
-        focal_length_mm=f,
-        rotation_deg=psi_deg,
-        min_height_m=float(heights[i]),
-        max_height_m=float(heights[j]),
-        roll_sigma_deg=float(np.degrees(roll[i])),
-        pitch_sigma_deg=float(np.degrees(pitch[i])),
-    )
+        for r, psi_deg in enumerate(rotations)
+        for i, f in enumerate(focals.tolist())
+    ]
 
 
 def requirement(catalog: CameraCatalog, req) -> s.RequirementResult:
@@ -472,11 +476,7 @@ def requirement_for(camera: PinholeCamera, zoom: tuple[float, float] | None, req
     shares = attitude_share(order, req, roll, pitch)
     ok = shares <= req.budget_share
     share_maps = dict(zip(rotations, shares))
-    candidates = [
-        _candidate(float(f), psi_deg, heights, ok[r, i], roll[r, i], pitch[r, i])
-        for r, psi_deg in enumerate(rotations)
-        for i, f in enumerate(focals)
-    ]
+    candidates = _candidates(focals, rotations, heights, ok, roll, pitch)
     workable = [c for c in candidates if c.min_height_m is not None]
     best = min(workable, key=lambda c: (c.min_height_m, -c.focal_length_mm, c.rotation_deg)) if workable else None
     allowed = allowed_sigma_deg(order, req)
