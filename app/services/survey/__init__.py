@@ -139,6 +139,11 @@ def _sensor(
 ) -> s.SensorImpact:
     g = _Geometry(options, roll, pitch)
     row = _order_impact(g, _attitude_95(g, g.attitude()), order, angle_limits=False)  # the ranking shows the depth limit only
+    return _sensor_of(row, name, platform, roll, pitch, camera)
+
+
+def _sensor_of(row: s.OrderImpact, name: str, platform: str, roll: float, pitch: float, camera: bool) -> s.SensorImpact:
+    """A sensor's line of the ranking from its verdict on the chosen order."""
     return s.SensorImpact(
         name=name,
         platform=platform,
@@ -191,7 +196,9 @@ def assess(
     attitude_95 = _attitude_95(g, att)
     orders = [_order_impact(g, attitude_95, o) for o in m.S44_ORDERS]
     chosen = m.ORDERS_BY_KEY[order_key]
-    sensors = [_sensor(options, chosen, CAMERA_LABEL, "camera", roll_sigma_deg, pitch_sigma_deg, True)]
+    selected = next(o for o in orders if o.order == order_key)
+    # the camera's line of the ranking is its verdict on the chosen order, computed above
+    sensors = [_sensor_of(selected, CAMERA_LABEL, "camera", roll_sigma_deg, pitch_sigma_deg, True)]
     sensors += _reference_rows(options, chosen)
     terms = {
         n: float(getattr(att, n))
@@ -216,7 +223,7 @@ def assess(
         budget_share=options.budget_share,
         attitude=s.AttitudeTerms(**terms, tvu_attitude_m=attitude_95[0], thu_attitude_m=attitude_95[1]),
         orders=orders,
-        selected=next(o for o in orders if o.order == order_key),
+        selected=selected,
         sensors=sensors,
         coverage_vertical=m.VERTICAL_COVERAGE_95,
         coverage_horizontal=attitude_95[1] / float(att.horizontal_major_m)
