@@ -10,9 +10,10 @@ from dataclasses import dataclass, replace
 import cv2
 import numpy as np
 
+from app.models.horizon_boundary import pixel_scale
 from app.models.horizon_edges import EdgePoints, edge_points
 from app.models.horizon_image import CameraGeometry, horizon_rows, pitch_from_line
-from app.models.horizon_sea_sky import pixel_scale, sea_sky_boundary
+from app.models.horizon_sea_sky import sea_sky_boundary
 
 DETECTORS = ("two_point", "line_fit", "robust", "curve_fit")
 """The detectors the lab's Monte Carlo compares on rendered images."""
@@ -552,7 +553,7 @@ def assess(fit: HorizonFit, geometry: CameraGeometry, edges: EdgePoints | None =
         N % of the horizon"), open sea over less than :data:`MIN_SPAN_FRACTION` of the width,
         residuals above :data:`MAX_RESIDUAL_RMS_PX`, or sky and sea closer than
         :data:`MIN_SEPARATION`. The pixel bounds (:data:`INLIER_PX`, :data:`MAX_RESIDUAL_RMS_PX`)
-        are multiplied by :func:`app.models.horizon_sea_sky.pixel_scale` for a frame taller than
+        are multiplied by :func:`app.models.horizon_boundary.pixel_scale` for a frame taller than
         its reference, as the detector's own reaches are.
     """
     w = geometry.width_px

@@ -5,7 +5,7 @@ others, so the brightness and colour cues of :mod:`app.models.horizon_sea_sky` s
 sky-to-sea step there. The texture still tells them apart: glints are high-frequency, the sky is
 smooth. This module finds the straight line with a smooth region above and a textured one below:
 
-1. **Step map** (:func:`texture_step`): the log of the texture (:func:`app.models.horizon_sea_sky.with_texture`,
+1. **Step map** (:func:`texture_step`): the log of the texture (:func:`app.models.horizon_region.with_texture`,
    the local mean absolute Laplacian of the log grey level), averaged along the row over a few
    columns; per row, its mean over the rows just below minus its mean over the rows just above.
    A horizon over glitter is a rise of several units (a factor of ten and more in texture); the
@@ -14,8 +14,8 @@ smooth. This module finds the straight line with a smooth region above and a tex
    with the frame's smoothest texture above them (the sky, not the calm water between glints), and
    RANSAC over them (:func:`app.models.horizon_robust_fit.robust_line`).
 
-The line is only a seed: the caller refines it on the full frame with the sky-likeness profile
-and refuses where the two cues disagree (:func:`app.models.horizon_sea_sky.sea_sky_boundary`).
+The line is only a seed: :func:`first_departure_rows` refines it on the full frame, column by
+column, and :func:`app.models.horizon_sea_sky.sea_sky_boundary` refuses where the two cues disagree.
 """
 
 from dataclasses import dataclass
@@ -87,7 +87,7 @@ def texture_line(texture: np.ndarray, threshold_px: float, seed: int = 0) -> Tex
     ----------
     texture : ndarray
         (H, W) texture of the search copy (the last channel of
-        :func:`app.models.horizon_sea_sky.with_texture`). [-]
+        :func:`app.models.horizon_region.with_texture`). [-]
     threshold_px : float
         RANSAC consensus distance. [px]
     seed : int
@@ -175,7 +175,7 @@ def first_departure_rows(image: np.ndarray, seed_rows_px: np.ndarray, contrast: 
     contrast : ndarray
         (W,) the water's departure from the sky (:func:`app.models.horizon_sea_sky.water_contrast`). [image units]
     scale : float
-        :func:`app.models.horizon_sea_sky.pixel_scale` of the frame. [-]
+        :func:`app.models.horizon_boundary.pixel_scale` of the frame. [-]
 
     Returns
     -------
