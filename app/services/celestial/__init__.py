@@ -134,9 +134,15 @@ class _Budget:
         return p1, p2
 
     # array-wide factors as functions of a shift of both points along the line (comparative residuals)
-    def skew_rad(self, shift=0.0):
-        (x1, y1), (x2, y2) = self.points(shift)
-        return float(err.row_skew_distance_error_rad(x1, y1, x2, y2, self.skew, self.f))
+    def ends(self, shifts) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """x1, y1, x2, y2 of the two points moved along the line by each of ``shifts`` (:meth:`points` of each)."""
+        s = np.asarray(shifts, dtype=float)
+        (ux, uy), near, far = self.u, self.r + s, -self.r + s
+        return ux * near, uy * near, ux * far, uy * far
+
+    def skew_rad(self, shifts) -> np.ndarray:
+        """The skew's distance error with both points moved by each of ``shifts``, in one call. [rad]"""
+        return err.row_skew_distance_error_rad(*self.ends(shifts), self.skew, self.f)
 
     def flatness_point_rad(self, shift=0.0) -> np.ndarray:
         p1, p2 = self.points(shift)
@@ -154,11 +160,10 @@ class _Budget:
         far, near = self.parts
         return float(err.tilt_distance_error_rad(far + shift, near - shift, self.tilt, self.f))
 
-    def principal_point_px(self, shift=0.0):
-        (x1, y1), (x2, y2) = self.points(shift)
-        return float(
-            err.principal_point_error_px(x1, y1, x2, y2, self.req.principal_point_dx_px, self.req.principal_point_dy_px, self.f)
-        )
+    def principal_point_px(self, shifts) -> np.ndarray:
+        """The principal point's distance error with both points moved by each of ``shifts``, in one call. [px]"""
+        dx, dy = self.req.principal_point_dx_px, self.req.principal_point_dy_px
+        return err.principal_point_error_px(*self.ends(shifts), dx, dy, self.f)
 
     def calibration(self):
         (x1, y1), (x2, y2) = self.u * self.r_cal, -self.u * self.r_cal
@@ -239,8 +244,10 @@ def _budget(camera: PinholeCamera, req: s.BudgetRequest) -> tuple[s.BudgetResult
     placement = float(err.resolving_power_rad(beta, f, req.placement_error_px)) if req.placement_error_px > 0 else 0.0
     pixel = float(err.resolving_power_rad(beta, f, e))
     edge_beta = np.arctan(b.edge_px / f)
-    skew, flat, tilt = b.skew_rad(), b.flatness_rad(), b.tilt_rad()
-    pp_px = b.principal_point_px()
+    # each array-wide factor as it is and with both points moved by the comparative mismatch (its residual)
+    skew, skew_mismatch = b.skew_rad((0.0, d_mis)).tolist()
+    pp_px, pp_mismatch = b.principal_point_px((0.0, d_mis)).tolist()
+    flat, tilt = b.flatness_rad(), b.tilt_rad()
     sigma_f, mc_sigma_f, focal_rad, stars = b.calibration()
     far, near = b.parts
 
@@ -272,7 +279,7 @@ def _budget(camera: PinholeCamera, req: s.BudgetRequest) -> tuple[s.BudgetResult
             abs(_arcmin(skew)),
             err.row_skew_shift_px(b.r, b.skew),
             abs(_arcmin(skew)),
-            abs(_arcmin(b.skew_rad(d_mis) - skew)),
+            abs(_arcmin(skew_mismatch - skew)),
             "2.3: shift at the body's distance from the middle; none on a distance along an edge",
         ),
         _factor(
@@ -323,7 +330,7 @@ def _budget(camera: PinholeCamera, req: s.BudgetRequest) -> tuple[s.BudgetResult
             abs(_arcmin(pp_px / f)),
             abs(pp_px),
             abs(_arcmin(pp_px / f)),
-            abs(_arcmin((b.principal_point_px(d_mis) - pp_px) / f)),
+            abs(_arcmin((pp_mismatch - pp_px) / f)),
             f"eqs. (7)-(8): focus at ({req.principal_point_dx_px:g}, {req.principal_point_dy_px:g}) px from the middle",
         ),
         _factor(
