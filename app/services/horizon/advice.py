@@ -1,5 +1,7 @@
 """Words drawn from the horizon numbers: recommendations and the paper's known discrepancies."""
 
+from functools import lru_cache
+
 import numpy as np
 
 from app.models.attitude_sensors import REFERENCE_SENSORS
@@ -111,24 +113,36 @@ def recommendations(
     return out
 
 
+@lru_cache(maxsize=8)
 def _fig6(fov_deg: float, model: str) -> float:
-    """Figure 6's case, h = 200 m and p_H = 4000 at the paper's k and R: the sagitta in pixels. [px]"""
+    """Figure 6's case, h = 200 m and p_H = 4000 at the paper's k and R: the sagitta in pixels (the same four numbers in
+    every plan's discrepancies, so computed once). [px]"""
     return float(sagitta_px(200.0, np.radians(fov_deg), 4000, model=model))
 
 
-def _eq14_note(req: s.HorizonAnalysisRequest, camera: PinholeCamera) -> str:
+@lru_cache(maxsize=64)
+def _eq14_m_beta(camera: PinholeCamera, beta_deg: float, rotation_deg: float, convention: str, rho: float, m_f_mm: float):
+    """m_beta of eq. (3) with one pixel at the edge point's own distance and at the printed one: they depend on the
+    camera and the slope alone, so a new height, sea or survey takes them from this cache. [rad]"""
     args = (
-        np.radians(req.beta_deg),
+        np.radians(beta_deg),
         camera.sensor_width_mm,
         camera.sensor_height_mm,
         camera.image_width_px,
         camera.image_height_px,
         camera.focal_length_mm,
-        np.radians(req.rotation_deg),
+        np.radians(rotation_deg),
     )
-    kw = dict(convention=req.alpha_convention, alpha_correlation=req.alpha_correlation, m_f_mm=camera.m_f_mm(req.m_f_mm))
+    kw = dict(convention=convention, alpha_correlation=rho, m_f_mm=m_f_mm)
     consistent = float(rotated_slope_mean_error(*args, distance="geometric", **kw).total)
     printed = float(rotated_slope_mean_error(*args, distance="paper", **kw).total)
+    return consistent, printed
+
+
+def _eq14_note(req: s.HorizonAnalysisRequest, camera: PinholeCamera) -> str:
+    consistent, printed = _eq14_m_beta(
+        camera, req.beta_deg, req.rotation_deg, req.alpha_convention, req.alpha_correlation, camera.m_f_mm(req.m_f_mm)
+    )
     used = "the edge point's own distance" if req.alpha_convention == "geometric" else "the printed distance (paper convention)"
     return (
         "Eq. (14) takes one pixel at √(w²+f²) from the projection centre, but eq. (1)'s edge point lies e = √(f²+w²/4) "
