@@ -14,8 +14,9 @@ import numpy as np
 import pytest
 
 from app.models.camera import PinholeCamera
-from app.models.horizon_detect import HorizonNotFound, detect, line_parameter_covariance, residual_model, undistort_points
+from app.models.horizon_detect import HorizonNotFound, detect, undistort_points
 from app.models.horizon_image import CameraGeometry, distort, horizon_dip
+from app.models.horizon_quality import line_parameter_covariance, residual_model
 from app.models.horizon_render import Scene, render_horizon
 from app.services.lab.photo import PhotoRefused, measure_photo
 from bench import photos as bench_photos
