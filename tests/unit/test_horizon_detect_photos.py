@@ -18,6 +18,8 @@ from app.models.horizon_detect import HorizonNotFound, detect, undistort_points
 from app.models.horizon_image import CameraGeometry, distort, horizon_dip
 from app.models.horizon_quality import line_parameter_covariance, residual_model
 from app.models.horizon_render import Scene, render_horizon
+from app.models.horizon_sea_sky import water_contrast
+from app.models.horizon_texture import first_departure_rows
 from app.services.lab.photo import PhotoRefused, measure_photo
 from bench import photos as bench_photos
 
@@ -193,6 +195,23 @@ def test_glints_reaching_over_the_horizon_into_the_sky_are_refused(seed):
     shot = _shot(roll_deg=2.0 + seed, seed=seed)
     outcome, reason = _found_or_refused(_glints(shot, seed, -8.0, bright=0.3, dark=0.1), shot)
     assert outcome == "refused"
+
+
+def test_the_sky_stops_at_a_band_of_dark_far_sea_above_the_first_glints():
+    # a sky brightening towards the horizon down to row 39, dark far sea on rows 40 to 43, then
+    # glints (40 % bright) on darker water: the texture starts at row 44, the sea at row 40
+    rng = np.random.default_rng(0)
+    rows = np.arange(80)[:, None]
+    image = np.broadcast_to(150.0 + 0.3 * rows, (80, 300)) + rng.normal(0.0, 1.0, (80, 300))
+    image[40:44] = 130.0 + rng.normal(0.0, 1.0, (4, 300))
+    image[44:] = np.where(rng.random((36, 300)) < 0.4, 250.0, 125.0) + rng.normal(0.0, 1.0, (36, 300))
+    image = np.clip(image, 0, 255).astype(np.uint8)
+    seed = np.full(300, 44.0)
+    water, sky = water_contrast(image, seed - 0.5)
+    assert np.all(water > 3.0 * sky)
+    rows_px = first_departure_rows(image, seed, np.maximum(water, 3.0))
+    # the boundary between the last sky row and the first row of sea
+    assert np.nanmax(np.abs(rows_px - 39.5)) < 0.25
 
 
 def test_a_hazy_low_contrast_horizon_is_found_or_refused_never_wrong():
