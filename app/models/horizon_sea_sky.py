@@ -156,7 +156,7 @@ def sea_sky_boundary(image: np.ndarray, threshold_px: float | None = None, seed:
         seed_line = texture_line(stacked[..., -1], max(1.5, threshold / fy), seed)
     except ValueError:
         seed_line = None
-    if seed_line is None or seed_line.n_columns < MIN_TEXTURE_COLUMNS * seed_line.n_groups:
+    if seed_line is None or seed_line.n_columns < MIN_TEXTURE_COLUMNS * seed_line.n_groups or seed_line.step < MIN_GLITTER_STEP:
         if textured_sky:
             raise ValueError(
                 "the straight boundaries found have glitter or waves above them, not a smooth sky: "
@@ -174,6 +174,13 @@ seed the full-frame refinement; the same share as the quality gate's inliers
 (:data:`app.models.horizon_detect.MIN_INLIER_FRACTION`). [-]"""
 
 
+MIN_GLITTER_STEP = 1.6
+"""Smallest median rise of the log texture (:class:`app.models.horizon_texture.TextureLine`) at
+which the texture cue is tried: glitter, whose texture is e^1.6 = 5 times the sky's and more.
+Measured: 1.7 to 2.8 on the shared shore photos with glitter up to the horizon, 1.1 to 1.5 on
+their clean frames (the sky-sea edge's own texture) and 1.2 on an infrared frame of
+FJsRepo/InfML-HDD whose texture starts at a bright band's lower edge, 10 px under the horizon;
+a choice between those, not a calibrated bound. [-]"""
 MAX_CUE_GAP = 3.0
 """Largest distance, in search-copy rows, by which the refined sky-sea boundary may lie above the
 texture cue's line or below it by more than the texture's own reach (:data:`app.models.horizon_texture.STEP_ROWS`),
