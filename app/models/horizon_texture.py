@@ -162,6 +162,12 @@ SEARCH_ROWS = (16, 10)
 """Rows above and below the seed line in which the first departure from the sky is looked for. [px at 1080 rows]"""
 
 
+def _across(width_px: int) -> int:
+    """Odd number of columns each row is averaged over: 9 at 1280 px, a constant share of the width,
+    so glints resampled to a larger frame are averaged over the same stretch of the horizon. [px]"""
+    return max(9, round(9 * width_px / 1280)) | 1
+
+
 def first_departure_rows(image: np.ndarray, seed_rows_px: np.ndarray, contrast: np.ndarray, scale: float = 1.0) -> np.ndarray:
     """Per column, where the sky stops going down: its colour first departs from the sky's by half
     the water's contrast, and stays so for two more rows.
@@ -191,7 +197,7 @@ def first_departure_rows(image: np.ndarray, seed_rows_px: np.ndarray, contrast: 
     the first glints, departs by the contrast; the glints by more.
     """
     h, w = image.shape[:2]
-    pix = cv2.blur(image.reshape(h, w, -1).astype(np.float32), (9, 1), borderType=cv2.BORDER_REPLICATE).reshape(h, w, -1)
+    pix = cv2.blur(image.reshape(h, w, -1).astype(np.float32), (_across(w), 1), borderType=cv2.BORDER_REPLICATE).reshape(h, w, -1)
     cols = np.arange(w)
     offsets = np.arange(-round(SKY_FIT_ROWS[0] * scale), round(SEARCH_ROWS[1] * scale) + 1)
     base = np.rint(seed_rows_px).astype(int)
