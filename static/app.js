@@ -131,19 +131,24 @@
 
   // Every plot shows a "Drawing…" box of its figure's height until it is drawn (templates/_macros.html).
   // Plots in view are drawn first; the others follow one at a time, yielding to the browser between
-  // them, and at each step a plot the user has scrolled to goes before the rest of the queue. Every
-  // figure is asked for at once, those in view first, so they arrive while the first plots are drawn.
+  // them, and at each step a plot the user has scrolled to goes before the rest of the queue.
   // body[data-plots-drawn-at] marks the plots in view drawn, body[data-all-plots-drawn-at] all of them.
   function drawPlots(root) {
     const holder = root.querySelector("#figures") || document.getElementById("figures");
-    // htmx settles once per swapped element (the out-of-band field messages too): draw each new
-    // set of figures once.
+    // htmx signals a swap once per swapped element (the out-of-band field messages too): draw each
+    // new set of figures once.
     if (!holder || !window.Plotly || holder === lastHolder) return;
     lastHolder = holder;
     const figures = JSON.parse(holder.textContent);
     const mine = ++generation;
     const all = Array.from(root.querySelectorAll("[data-plot]"));
     if (resizer) all.forEach(function (el) { resizer.observe(el); });
+    // every figure asked for before the new fragment is laid out, those that were in view before
+    // the swap first: they arrive while the browser lays the page out
+    const order = all.filter(function (el) { return wasInView.has(el.dataset.plot); })
+      .concat(all.filter(function (el) { return !wasInView.has(el.dataset.plot); }));
+    const asked = new Map(order.map(function (el) { return [el, figureOf(el, figures)]; }));
+    wasInView.clear();
     // every box read in one go, before anything is drawn: one layout of the page
     // (and where they are as the page scrolls, from how far it has scrolled since)
     const boxes = new Map(all.map(function (el) { return [el, el.getBoundingClientRect()]; }));
@@ -155,7 +160,6 @@
     const widthOf = function (el) { return Math.round(boxes.get(el).width); };
     const first = all.filter(inView);
     const rest = all.filter(function (el) { return first.indexOf(el) < 0; });
-    const asked = new Map(first.concat(rest).map(function (el) { return [el, figureOf(el, figures)]; }));
     Promise.all(first.map(function (el) { return draw(el, asked.get(el), widthOf(el)); })).then(function () {
       if (mine !== generation) return;
       document.body.dataset.plotsDrawnAt = String(performance.now());
@@ -303,45 +307,83 @@
     if (form && form.querySelectorAll) form.querySelectorAll(".field-error").forEach(function (el) { el.textContent = ""; });
   });
 
-  // A swap keeps the drawn plots: each goes into the new fragment in the place of its namesake, where
-  // plotly.js redraws it from the plot it already has (Plotly.react on a drawn plot keeps its frame,
-  // axes and mode bar), and not at all when its figure did not change. Before the swap each drawn plot
-  // leaves an empty box of its own in its place: htmx walks every removed element to clean it up, and
-  // thousands of SVG nodes per plot made that walk the slowest part of an update.
-  const kept = new Map();
+  // A swap keeps the drawn plots where they are: the new fragment goes in around them, each drawn plot
+  // standing in for the new box of the same id, and plotly.js redraws it from the plot it already has
+  // (Plotly.react on a drawn plot keeps its frame, axes and mode bar), or not at all when its figure did
+  // not change. Swapping them out and in again cost the browser a new style and layout of their
+  // thousands of SVG nodes (four fifths of a fragment's), and htmx a walk over each to clean it up.
+  // It is an htmx extension's swap (hx-ext="keep-plots" on the body) for the innerHTML swaps of a
+  // target that holds drawn plots; htmx does the others.
+  function swapAroundPlots(target, fragment) {
+    const drawn = new Map();
+    target.querySelectorAll("[data-plot]").forEach(function (el) { if (el._fullLayout) drawn.set(el.dataset.plot, el); });
+    if (!drawn.size) return false;
+    // each new box with its drawn namesake, and each of its ancestors with the plot's at the same depth
+    const twin = new Map(), taken = new Set();
+    fragment.querySelectorAll("[data-plot]").forEach(function (box) {
+      const pairs = [];
+      let a = box, b = drawn.get(box.dataset.plot);
+      const free = function () { return twin.has(a) || taken.has(b) ? twin.get(a) === b : true; };
+      while (b && a !== fragment && b !== target && a.tagName === b.tagName && free()) {
+        pairs.push([a, b]);
+        a = a.parentNode;
+        b = b.parentNode;
+      }
+      if (a !== fragment || b !== target) return;
+      pairs.forEach(function (pair) { twin.set(pair[0], pair[1]); taken.add(pair[1]); });
+      drawn.delete(box.dataset.plot);
+    });
+    const added = [];
+    (function rebuild(old, fresh) {
+      const list = Array.from(fresh.childNodes).map(function (node) {
+        const keep = twin.get(node);
+        if (!keep) { added.push(node); return node; }
+        const names = keep.dataset.plot !== undefined ? PLOT_ATTRIBUTES : Array.from(node.attributes, function (a) { return a.name; })
+          .concat(Array.from(keep.attributes, function (a) { return a.name; }));
+        names.forEach(function (name) {
+          if (node.hasAttribute(name)) keep.setAttribute(name, node.getAttribute(name));
+          else keep.removeAttribute(name);
+        });
+        if (keep.dataset.plot === undefined) rebuild(keep, node);
+        return keep;
+      });
+      const kept = new Set(list);
+      Array.from(old.childNodes).forEach(function (node) { if (!kept.has(node)) old.removeChild(node); });
+      let next = old.firstChild;
+      list.forEach(function (node) {
+        if (node === next) next = next.nextSibling;
+        else old.insertBefore(node, next);
+      });
+    })(target, fragment);
+    drawn.forEach(function (el) { window.Plotly.purge(el); });
+    return added;
+  }
 
+  // What a drawn plot takes from the new box it stands in for (the rest is plotly.js' and this script's).
+  const PLOT_ATTRIBUTES = ["aria-label", "role", "data-src", "data-height"];
+
+  if (window.htmx) {
+    window.htmx.defineExtension("keep-plots", {
+      handleSwap: function (style, target, fragment) { return style === "innerHTML" && window.Plotly && swapAroundPlots(target, fragment); },
+    });
+  }
+
+  // Where the plots were before a swap: their figures are asked for first.
+  const wasInView = new Set();
   document.addEventListener("htmx:beforeSwap", function (event) {
     const target = event.detail.target;
-    if (!target || !target.querySelectorAll || !window.Plotly || event.detail.shouldSwap === false) return;
+    if (!target || !target.querySelectorAll) return;
     target.querySelectorAll("[data-plot]").forEach(function (el) {
-      if (!el._fullLayout) return;
-      const old = kept.get(el.dataset.plot);
-      if (old && old !== el) window.Plotly.purge(old);
-      kept.set(el.dataset.plot, el);
-      el.replaceWith(el.cloneNode(false));
+      const r = el.getBoundingClientRect();
+      if (r.bottom > 0 && r.top < window.innerHeight) wasInView.add(el.dataset.plot);
     });
   });
 
-  function adopt(root) {
-    root.querySelectorAll("[data-plot]").forEach(function (box) {
-      const el = kept.get(box.dataset.plot);
-      if (!el || el === box) return;
-      kept.delete(box.dataset.plot);
-      ["aria-label", "role", "data-src", "data-height"].forEach(function (name) {
-        if (box.hasAttribute(name)) el.setAttribute(name, box.getAttribute(name));
-        else el.removeAttribute(name);
-      });
-      box.replaceWith(el);
-    });
-    kept.forEach(function (el) { window.Plotly.purge(el); });
-    kept.clear();
-  }
-
-  // Drawn as soon as the fragment is in, not when htmx settles it (a task later, after other scripts' work).
+  // Drawn as soon as htmx has put the fragment in, not when it settles it (a task later): once htmx
+  // is done with the response (its other swaps, and other scripts' afterSwap work on the figures:
+  // static/bearing.js), in the same task.
   document.addEventListener("htmx:afterSwap", function (event) {
     const target = event.detail.target;
-    if (!target || !target.querySelector || !target.querySelector("[data-plot]")) return;
-    adopt(target);
-    drawPlots(target);
+    if (target && target.querySelector && target.querySelector("[data-plot]")) queueMicrotask(function () { drawPlots(target); });
   });
 })();

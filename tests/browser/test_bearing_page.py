@@ -44,9 +44,10 @@ def test_heading_and_focal_length_update_without_reload(live_server, page):
     page.fill("#f-focal_length_mm", "40")  # below the catalog's 50-500 mm
     page.locator("#err-focal_length_mm").wait_for(state="visible")
     assert "50-500" in page.locator("#err-focal_length_mm").inner_text()
+    marker = drawn_marker(page)  # the drawn plots stay until they are redrawn: wait for the redraw
     page.fill("#f-focal_length_mm", "55")
     page.wait_for_function("() => document.querySelector('[data-key=fov_h_deg]').innerText === '52.63°'")
-    wait_for_plots(page)
+    wait_for_plots(page, after=marker)
     assert "f = 55 mm" in page.locator("[data-plot=resolution]").inner_text()
     assert page.evaluate("window.__marker") == "same-document"
     assert page.problems == []

@@ -4,7 +4,7 @@ import re
 
 import pytest
 
-from tests.browser.helpers import wait_for_plots
+from tests.browser.helpers import drawn_marker, wait_for_plots
 
 pytestmark = pytest.mark.browser
 
@@ -31,9 +31,10 @@ def test_changing_camera_and_sea_state_updates_without_reload(live_server, page)
     before_threshold = _key(page, "threshold_height_m")
     before_title = page.locator("[data-plot=real_resolution] .gtitle").text_content()
 
+    marker = drawn_marker(page)  # the drawn plots stay until they are redrawn: wait for the redraw
     page.select_option("#f-sea_state", "2")
     page.wait_for_function("t => document.querySelector('[data-key=threshold_height_m]').innerText !== t", arg=before_threshold)
-    wait_for_plots(page)
+    wait_for_plots(page, after=marker)
     assert page.locator("[data-plot=real_resolution] .gtitle").text_content() != before_title
 
     page.select_option("#f-camera", "sony-ilce-7rm2")

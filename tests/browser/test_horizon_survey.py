@@ -5,7 +5,7 @@ import re
 import httpx
 import pytest
 
-from tests.browser.helpers import wait_for_plots
+from tests.browser.helpers import drawn_marker, wait_for_plots
 
 pytestmark = pytest.mark.browser
 
@@ -50,9 +50,11 @@ def test_changing_depth_and_order_updates_the_section(live_server, page):
     before = _metres(_survey(page, "tvu_attitude_m"))
     bars = "() => document.querySelector('[data-plot=survey_sensors]').data[0].y"
     before_bars = page.evaluate(bars)
+    # the drawn plots stay on the page until they are redrawn: wait for the redraw, not for plots
+    marker = drawn_marker(page)
     page.fill("#f-depth_m", "60")
     page.wait_for_function("() => document.querySelector('[data-survey=depth_m]').innerText === '60 m'")
-    wait_for_plots(page)
+    wait_for_plots(page, after=marker)
     after = _metres(_survey(page, "tvu_attitude_m"))
     assert after == pytest.approx(3 * before, rel=0.01)  # linear in depth
     # the drawn TVU-share bars grew, to the JSON twin's numbers, and the captions name the new depth
