@@ -296,7 +296,7 @@ def water_contrast(image: np.ndarray, line_rows: np.ndarray, scale: float = 1.0)
     Returns
     -------
     tuple of ndarray
-        (W,) the lower quartile, over 2 to 8 px below the line and 9 columns, of each pixel's colour
+        (W,) the lower quartile, over 2 to 8 px below the line and its block of 9 columns, of each pixel's colour
         distance from the sky's mean (4 to 12 px above), and (W,) the same quartile in the sky
         itself (its noise). [image units]
 
@@ -308,22 +308,25 @@ def water_contrast(image: np.ndarray, line_rows: np.ndarray, scale: float = 1.0)
     or glitter reaching over a horizon that cannot be seen) leave the quartile at the sky's.
     """
     h, w = image.shape[:2]
-    pix = image.reshape(h, w, -1).astype(np.float32)
+    pix = image.reshape(h, w, -1)
     cols = np.arange(w)
 
     def rows_at(first_px, last_px):
+        # gathered, then converted: a 12 MP frame is not converted whole for a few rows
         offsets = np.arange(round(first_px * scale), round(last_px * scale) + 1)
         idx = np.clip(np.rint(line_rows[None, :] + offsets[:, None]).astype(int), 0, h - 1)
-        return pix[idx, cols[None, :]]
+        return pix[idx, cols[None, :]].astype(np.float32)
 
     sky, below = rows_at(-12, -4), rows_at(2, 8)
     level = cv2.blur(sky.mean(axis=0)[None], (9, 1), borderType=cv2.BORDER_REPLICATE).reshape(w, -1)
 
     def quartile(block):
-        # over the rows and a 9-column window
+        # over the rows and a block of 9 columns, each column given its block's
         d = np.linalg.norm(block - level[None], axis=2)
-        stacked = np.stack([np.roll(d, k, axis=1) for k in range(-4, 5)], axis=0)
-        return np.percentile(stacked.reshape(-1, w), 25.0, axis=0)
+        n = -(-w // 9)
+        padded = np.pad(d, ((0, 0), (0, 9 * n - w)), mode="edge").reshape(d.shape[0], n, 9)
+        q = np.percentile(padded.transpose(1, 0, 2).reshape(n, -1), 25.0, axis=1)
+        return np.repeat(q, 9)[:w]
 
     return quartile(below), quartile(sky)
 

@@ -197,12 +197,15 @@ def first_departure_rows(image: np.ndarray, seed_rows_px: np.ndarray, contrast: 
     the first glints, departs by the contrast; the glints by more.
     """
     h, w = image.shape[:2]
-    pix = cv2.blur(image.reshape(h, w, -1).astype(np.float32), (_across(w), 1), borderType=cv2.BORDER_REPLICATE).reshape(h, w, -1)
     cols = np.arange(w)
     offsets = np.arange(-round(SKY_FIT_ROWS[0] * scale), round(SEARCH_ROWS[1] * scale) + 1)
     base = np.rint(seed_rows_px).astype(int)
     idx = np.clip(base[None, :] + offsets[:, None], 0, h - 1)
-    block = pix[idx, cols[None, :]]  # (R, W, C)
+    # only the strip of rows the reach spans is converted and averaged along its rows
+    top, bottom = int(idx.min()), int(idx.max()) + 1
+    strip = image[top:bottom].reshape(bottom - top, w, -1).astype(np.float32)
+    pix = cv2.blur(strip, (_across(w), 1), borderType=cv2.BORDER_REPLICATE).reshape(bottom - top, w, -1)
+    block = pix[idx - top, cols[None, :]]  # (R, W, C)
     fit = offsets <= -round(SKY_FIT_ROWS[1] * scale)
     x = offsets[fit].astype(np.float32)
     xm = x.mean()
