@@ -49,13 +49,14 @@ def figures_of(result: BaseModel) -> dict[str, dict]:
     return built
 
 
-def evaluate(analysis: Analysis, params: Mapping, catalog: CameraCatalog) -> tuple[PlanForm, Any]:
-    """The plan of a query string and its result (None when the plan is not valid)."""
+def evaluate(analysis: Analysis, params: Mapping, catalog: CameraCatalog, plots: bool = True) -> tuple[PlanForm, Any]:
+    """The plan of a query string and its result (None when the plan is not valid); ``plots=False``: the
+    result without its plots, which an analysis with optional plots does not build."""
     form = analysis.parse_plan(params)
     result = None
     if form.plan is not None:
         try:
-            result = analysis.compute(catalog, form.plan)
+            result = analysis.compute(catalog, form.plan, plots=plots)
         except InputError as exc:
             form.absorb(exc)
     return form, result

@@ -18,7 +18,6 @@ from app.errors import InputError
 from app.figures import export
 from app.plans import PlanForm
 from app.reports.pdf import PaperQuery, Renderer, pdf_response
-from app.schemas.plots import without_plots
 from app.templating import templates
 
 
@@ -59,11 +58,10 @@ def add_routes(router: APIRouter, analysis: Analysis) -> None:
 
     def twin_json(request: Request, catalog: Catalog) -> Response:
         """The plan's result as the API gives it: plots only with ``include=plots``."""
-        form, result = views.evaluate(analysis, request.query_params, catalog)
+        plots = request.query_params.get("include") == "plots"
+        form, result = views.evaluate(analysis, request.query_params, catalog, plots=plots)
         if result is None:
             return invalid(form)
-        if request.query_params.get("include") != "plots":
-            result = without_plots(result)
         return Response(result.model_dump_json(), media_type="application/json", headers=views.html_link(analysis, form))
 
     def twin_csv(request: Request, catalog: Catalog) -> Response:

@@ -325,6 +325,18 @@ def test_json_twin_equals_post_analysis(client):
     assert 'rel="alternate"' in link and link.startswith("</horizon?") and "beta_deg=7.5" in link
 
 
+def test_json_twin_without_plots_equals_the_api_without_plots(client):
+    plan = {**PLAN, "beta_deg": 6.35}  # a slope no other test asks for: computed here without its plots
+    twin = client.get("/horizon.json?" + urlencode(plan))
+    assert twin.status_code == 200
+    posted = client.post(f"{API}/analysis", json=plan).json()
+    assert twin.json() == posted
+    assert posted["plots"] == [] and posted["mean_error"]["m_beta_deg"] > 0
+    whole = _ok(client, "analysis", plan)
+    assert whole["plots"]
+    assert {**whole, "plots": []} == posted
+
+
 def test_json_twin_with_a_bad_plan_is_a_422(client):
     r = client.get("/horizon.json?height_max_m=20000")
     assert r.status_code == 422
