@@ -13,6 +13,7 @@ import httpx
 from bench.bearing import map_rows
 from bench.browser import median_update_ms
 from bench.http import Timing, measure, measure_cold
+from bench.lab import lab_rows
 from bench.photos import photo_rows
 from bench.report import report_rows
 from bench.server import running_server
@@ -212,6 +213,7 @@ def main() -> int:
             rows += http_rows(client)
             rows += map_rows(client)
             rows += report_rows(client)
+            rows += lab_rows(client)
         rows += browser_rows(url)
     rows += photo_rows()
     print_table(rows)
