@@ -6,6 +6,7 @@ Everything broadcasts, so a whole curve of results is one call.
 
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 
@@ -81,11 +82,31 @@ def correlated_normals(
     The covariance square root comes from an eigen-decomposition, so a correlation of exactly 1
     (a singular covariance) is allowed.
     """
+    return _correlate(names, sigmas, correlations, rng.standard_normal((samples, len(names))))
+
+
+def _correlate(names: list[str], sigmas: Mapping[str, float], correlations: Correlations | None, z: np.ndarray):
+    """Independent standard normals ``z`` (samples x inputs) turned into the inputs' correlated deviates."""
     corr = np.array([[_rho(correlations, a, b) for b in names] for a in names])
     eigval, eigvec = np.linalg.eigh(corr)
     root = eigvec * np.sqrt(np.clip(eigval, 0.0, None))
-    z = rng.standard_normal((samples, len(names))) @ root.T
+    z = z @ root.T
     return {n: z[:, i] * float(sigmas[n]) for i, n in enumerate(names)}
+
+
+KEPT_DRAWS = 250_000
+"""Largest seeded draw (samples x inputs) kept by :func:`_seeded_normals`: 2 MB each, eight kept, so a page's
+Monte Carlo checks (10 000 x 4 for the horizon, 20 000 x 2 for the celestial calibration) are drawn once per
+process while a one-off request of a million samples is not held in memory. A memory bound, not physics."""
+
+
+@lru_cache(maxsize=8)
+def _seeded_normals(seed: int, samples: int, inputs: int) -> np.ndarray:
+    """The standard normals a generator seeded ``seed`` draws first, as a read-only array: every Monte Carlo
+    of the same seed and size draws the same numbers, so they are drawn once."""
+    z = np.random.default_rng(seed).standard_normal((samples, inputs))
+    z.flags.writeable = False
+    return z
 
 
 def monte_carlo(
@@ -107,10 +128,13 @@ def monte_carlo(
     samples : int
         Number of draws.
     seed : int, optional
-        Seed of the generator, for reproducible runs.
+        Seed of the generator, for reproducible runs; a seeded draw of up to :data:`KEPT_DRAWS` numbers is
+        drawn once and reused (the same numbers a fresh generator would give).
     """
     names = list(means)
-    rng = np.random.default_rng(seed)
-    deviates = correlated_normals(names, sigmas, correlations, samples, rng)
+    if seed is not None and samples * len(names) <= KEPT_DRAWS:
+        deviates = _correlate(names, sigmas, correlations, _seeded_normals(seed, samples, len(names)))
+    else:
+        deviates = correlated_normals(names, sigmas, correlations, samples, np.random.default_rng(seed))
     y = function(**{n: means[n] + deviates[n] for n in names})
     return float(np.mean(y)), float(np.std(y, ddof=1))
