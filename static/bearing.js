@@ -1,7 +1,8 @@
 // /bearing page: pick the camera position on the plan view. A click on the plan's plot area fills
 // the observer X/Y inputs and fires an input event, so htmx recomputes the plan. The plan's figure
-// gets dragmode off before app.js draws it (this deferred script runs before DOMContentLoaded, and
-// htmx:afterSwap comes before htmx:afterSettle), so a click is a pick, not the start of a zoom box.
+// gets dragmode off before app.js draws it (this deferred script runs before DOMContentLoaded; after a
+// swap, app.js draws in a microtask queued from its htmx:afterSwap listener, which runs once htmx's
+// dispatch of that event, this listener included, has returned), so a click is a pick, not a zoom box.
 (function () {
   "use strict";
 
