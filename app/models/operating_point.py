@@ -10,6 +10,7 @@ height, focal length and rotation (and the other array arguments), so a whole re
 one call.
 """
 
+import inspect
 from dataclasses import dataclass
 
 import numpy as np
@@ -18,7 +19,7 @@ from app.models import earth
 from app.models import field_budget as fb
 from app.models.horizon import horizon_chord, sagitta_px, threshold_height
 from app.models.horizon_rotation import boundary_crossings, rotated_slope_mean_error
-from app.models.uncertainty import Propagation, gauss_propagation
+from app.models.uncertainty import Propagation, gauss_propagation, gauss_sigma
 
 WAVE_COMBINATIONS = ("quadrature", "max")
 """How the pixel and the wave image combine into the edge-location error (:func:`edge_error_mm`)."""
@@ -315,6 +316,73 @@ def roll_pitch_sigma(
     The horizon is taken through the image centre for the edge geometry, and the sagitta (a known,
     computable offset) is left out. "dual": the side camera's slope, as roll at P.
     """
+    return _roll_pitch(
+        True,
+        sensor_width_mm,
+        sensor_height_mm,
+        image_width_px,
+        image_height_px,
+        focal_length_mm,
+        rotation_rad,
+        height_m,
+        wave_height_m,
+        roll_rad,
+        pitch_slope_rad,
+        rig,
+        refraction_k,
+        refraction_k_sigma,
+        height_sigma_m,
+        earth_radius_m,
+        convention,
+        alpha_correlation,
+        m_f_mm,
+        m_w_mm,
+        combination,
+        dip_model,
+        field,
+    )
+
+
+_SIGNATURE = inspect.signature(roll_pitch_sigma)
+
+
+def roll_pitch_sigma_totals(*args, **kwargs) -> tuple[np.ndarray, np.ndarray]:
+    """Roll and pitch sigma of :func:`roll_pitch_sigma` (the same arguments) and nothing else. [rad]
+
+    The same two numbers, bit for bit, without the components, shares, limiting terms and geometry
+    that a grid over heights, focal lengths and rotations does not use (about half the work there).
+    """
+    bound = _SIGNATURE.bind(*args, **kwargs)
+    bound.apply_defaults()
+    return _roll_pitch(False, *bound.args)
+
+
+def _roll_pitch(
+    full: bool,
+    sensor_width_mm,
+    sensor_height_mm,
+    image_width_px,
+    image_height_px,
+    focal_length_mm,
+    rotation_rad,
+    height_m,
+    wave_height_m,
+    roll_rad,
+    pitch_slope_rad,
+    rig,
+    refraction_k,
+    refraction_k_sigma,
+    height_sigma_m,
+    earth_radius_m,
+    convention,
+    alpha_correlation,
+    m_f_mm,
+    m_w_mm,
+    combination,
+    dip_model,
+    field,
+):
+    """:func:`roll_pitch_sigma` (``full``) or :func:`roll_pitch_sigma_totals`."""
     if rig not in RIGS:
         raise ValueError(f"unknown rig {rig!r}; expected one of {RIGS}")
     camera = (sensor_width_mm, sensor_height_mm, image_width_px, image_height_px)
@@ -330,6 +398,7 @@ def roll_pitch_sigma(
     slope_args = (combination, convention, rho, m_f_mm, m_w_mm)
     roll = _slope_sigma(camera, f, rotation_rad, roll_rad, wave_part, *slope_args)
     angle = np.asarray(pitch_slope_rad, dtype=float) + dip
+
     if rig == "dual":
         pitch = _slope_sigma(camera, f, rotation_rad, pitch_slope_rad, wave_part, *slope_args)
     else:
@@ -352,12 +421,10 @@ def roll_pitch_sigma(
                 "height": height_sigma_m,
             },
         ).components
-    ideal_roll, ideal_pitch = _propagate(roll), _propagate(pitch)
-    zero_rate = np.zeros_like(h)
-    if field is None:
-        roll_p, pitch_p, rates = ideal_roll, ideal_pitch, (zero_rate, zero_rate)
-    else:
-        sight = _Sight(
+    sight = (
+        None
+        if field is None
+        else _Sight(
             camera,
             f,
             l,
@@ -373,7 +440,18 @@ def roll_pitch_sigma(
             combination,
             rig,
         )
-        roll_p, pitch_p, rates = _field(sight, roll, pitch, field)
+    )
+    if not full:
+        if field is None:
+            return _total(roll), _total(pitch)
+        roll_p, pitch_p, _ = _field(sight, roll, pitch, field, _total)
+        return roll_p, pitch_p
+    ideal_roll, ideal_pitch = _propagate(roll), _propagate(pitch)
+    zero_rate = np.zeros_like(h)
+    if field is None:
+        roll_p, pitch_p, rates = ideal_roll, ideal_pitch, (zero_rate, zero_rate)
+    else:
+        roll_p, pitch_p, rates = _field(sight, roll, pitch, field, _propagate)
     return OperatingPoint(
         roll_sigma_rad=roll_p.total,
         pitch_sigma_rad=pitch_p.total,
@@ -396,14 +474,23 @@ def roll_pitch_sigma(
     )
 
 
-def _propagate(components: dict, field_terms: dict | None = None) -> Propagation:
-    """Combine named components (each already |partial| x sigma) and field (partial, sigma) pairs with the
-    uncertainty engine (the components keep their own shapes; they broadcast with the total)."""
+def _engine_inputs(components: dict, field_terms: dict | None):
     partials = {name: 1.0 for name in components}
     sigmas = dict(components)
     for name, (partial, sigma) in (field_terms or {}).items():
         partials[name], sigmas[name] = partial, sigma
-    return gauss_propagation(partials, sigmas)
+    return partials, sigmas
+
+
+def _propagate(components: dict, field_terms: dict | None = None) -> Propagation:
+    """Combine named components (each already |partial| x sigma) and field (partial, sigma) pairs with the
+    uncertainty engine (the components keep their own shapes; they broadcast with the total)."""
+    return gauss_propagation(*_engine_inputs(components, field_terms))
+
+
+def _total(components: dict, field_terms: dict | None = None) -> np.ndarray:
+    """The total of :func:`_propagate` alone."""
+    return gauss_sigma(*_engine_inputs(components, field_terms))
 
 
 @dataclass(frozen=True)
@@ -428,9 +515,9 @@ class _Sight:
     rig: str
 
 
-def _field(sight: _Sight, roll: dict, pitch: dict, t: fb.FieldTerms):
+def _field(sight: _Sight, roll: dict, pitch: dict, t: fb.FieldTerms, propagate):
     """The field budget (:mod:`app.models.field_budget`) of roll and pitch: the detector's share of the
-    edge errors, then every field term, combined by the engine."""
+    edge errors, then every field term, combined by ``propagate`` (:func:`_propagate` or :func:`_total`)."""
     camera, f, l, h, k = sight.camera, sight.f, sight.l, sight.h, sight.k
     earth_radius_m, rotation_rad, roll_rad, pitch_slope_rad = (
         sight.earth_radius_m,
@@ -477,12 +564,12 @@ def _field(sight: _Sight, roll: dict, pitch: dict, t: fb.FieldTerms):
     roll_geometry, roll_waves = geometry(roll_rad)
     roll_edges = _edge_terms(camera, rotation_rad, roll_rad, wave_part, combination)
     roll_terms = fb.slope_terms(roll_geometry, t, roll_rate, pitch_rate, t.boresight_roll_rad)
-    roll_p = _propagate(detector_slope(roll, roll_rad, roll_geometry, roll_waves, roll_edges), roll_terms)
+    roll_p = propagate(detector_slope(roll, roll_rad, roll_geometry, roll_waves, roll_edges), roll_terms)
     if rig == "dual":
         pitch_geometry, pitch_waves = geometry(pitch_slope_rad)
         pitch_edges = _edge_terms(camera, rotation_rad, pitch_slope_rad, wave_part, combination)
         side = fb.FieldTerms(**{**vars(t), "boresight_roll_rad": t.boresight_pitch_rad})
-        pitch_p = _propagate(
+        pitch_p = propagate(
             detector_slope(pitch, pitch_slope_rad, pitch_geometry, pitch_waves, pitch_edges),
             fb.slope_terms(pitch_geometry, side, pitch_rate, roll_rate, t.boresight_pitch_rad),
         )
@@ -494,7 +581,7 @@ def _field(sight: _Sight, roll: dict, pitch: dict, t: fb.FieldTerms):
             to_angle = crossing_sine * np.cos(angle) ** 2 / f / np.sqrt(2.0)
             level["pixel"] = pixel * to_angle * fb.fit_centre_gain(roll_geometry.chord_px * q)
             level["waves"] = wave * to_angle * fb.fit_centre_gain(roll_waves)
-        pitch_p = _propagate(level, fb.level_terms(roll_geometry, t, angle, pitch_rate))
+        pitch_p = propagate(level, fb.level_terms(roll_geometry, t, angle, pitch_rate))
     return roll_p, pitch_p, (roll_rate, pitch_rate)
 
 

@@ -57,17 +57,32 @@ def gauss_propagation(
         m_y = sqrt(sum_ij rho_ij (dy/dx_i m_i)(dy/dx_j m_j)), its components and their shares.
     """
     names = list(partials)
-    signed = {n: np.asarray(partials[n], dtype=float) * np.asarray(sigmas[n], dtype=float) for n in names}
-    if correlations:
-        covar_row = {n: sum(_rho(correlations, n, m) * signed[m] for m in names) for n in names}
-    else:  # independent inputs: each row of the covariance is the input's own term (the same sums, n instead of n^2)
-        covar_row = signed
-    variance = sum(signed[n] * covar_row[n] for n in names)
+    signed, covar_row, variance = _variance(partials, sigmas, correlations)
     total = np.sqrt(np.maximum(variance, 0.0))
     with np.errstate(invalid="ignore", divide="ignore"):
         per_variance = np.where(variance > 0, 100.0 / variance, 0.0)
     shares = {n: signed[n] * covar_row[n] * per_variance for n in names}
     return Propagation(total=total, components={n: np.abs(signed[n]) for n in names}, contribution_pct=shares)
+
+
+def gauss_sigma(
+    partials: Mapping[str, np.ndarray],
+    sigmas: Mapping[str, np.ndarray],
+    correlations: Correlations | None = None,
+) -> np.ndarray:
+    """The total m_y of :func:`gauss_propagation` alone (the same numbers, without components and shares)."""
+    return np.sqrt(np.maximum(_variance(partials, sigmas, correlations)[2], 0.0))
+
+
+def _variance(partials, sigmas, correlations):
+    """Signed terms dy/dx_i m_i, their covariance rows sum_j rho_ij (dy/dx_j m_j), and the variance of y."""
+    names = list(partials)
+    signed = {n: np.asarray(partials[n], dtype=float) * np.asarray(sigmas[n], dtype=float) for n in names}
+    if correlations:
+        covar_row = {n: sum(_rho(correlations, n, m) * signed[m] for m in names) for n in names}
+    else:  # independent inputs: each row of the covariance is the input's own term (the same sums, n instead of n^2)
+        covar_row = signed
+    return signed, covar_row, sum(signed[n] * covar_row[n] for n in names)
 
 
 def correlated_normals(

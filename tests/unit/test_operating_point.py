@@ -259,3 +259,26 @@ def test_unknown_rig_and_combination_are_refused():
         _sigma(FC220, 5.0, 10.0, 1.0, rig="triple")
     with pytest.raises(ValueError, match="combination"):
         _sigma(FC220, 5.0, 10.0, 1.0, combination="sum")
+
+
+@pytest.mark.parametrize("rig", op.RIGS)
+@pytest.mark.parametrize(
+    "field", [None, fb.FieldTerms(), fb.FieldTerms(detector="two_point")], ids=["paper", "line_fit", "two_point"]
+)
+def test_sigma_totals_are_the_full_computation_bit_for_bit(rig, field):
+    """The grid's sigma-only path: the same roll and pitch sigma, to the last bit, over heights x f x rotations."""
+    args = (
+        6.4,
+        4.8,
+        1280,
+        960,
+        np.array([[4.0], [9.0]]),
+        np.radians([0.0, 17.0, 36.87]),
+        np.geomspace(2.0, 300.0, 7)[:, None, None],
+    )
+    options = dict(roll_rad=np.radians(3.0), pitch_slope_rad=np.radians(-2.0), rig=rig, alpha_correlation=0.3, field=field)
+    full = op.roll_pitch_sigma(*args, 0.4, **options)
+    roll, pitch = op.roll_pitch_sigma_totals(*args, wave_height_m=0.4, **options)
+    assert roll.shape == pitch.shape == (7, 2, 3)
+    assert np.array_equal(roll, full.roll_sigma_rad) and np.array_equal(pitch, full.pitch_sigma_rad)
+    assert np.all(roll > 0) and np.all(pitch > 0)

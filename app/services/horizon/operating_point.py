@@ -171,8 +171,17 @@ def sigmas(camera: PinholeCamera, req, wave_height_m, height_m=None, focal_lengt
     """:func:`app.models.operating_point.roll_pitch_sigma` of a plan; height, f and rotation may be arrays.
 
     ``budget`` overrides the plan's ("paper" gives the idealised sigma)."""
+    return op.roll_pitch_sigma(**_sigma_args(camera, req, wave_height_m, height_m, focal_length_mm, rotation_rad, budget))
+
+
+def sigma_totals(camera: PinholeCamera, req, wave_height_m, height_m=None, focal_length_mm=None, rotation_rad=None):
+    """The roll and pitch sigma of :func:`sigmas` alone (:func:`app.models.operating_point.roll_pitch_sigma_totals`). [rad]"""
+    return op.roll_pitch_sigma_totals(**_sigma_args(camera, req, wave_height_m, height_m, focal_length_mm, rotation_rad, None))
+
+
+def _sigma_args(camera: PinholeCamera, req, wave_height_m, height_m, focal_length_mm, rotation_rad, budget) -> dict:
     field = None if budget == "paper" else field_terms(req)
-    return op.roll_pitch_sigma(
+    return dict(
         sensor_width_mm=camera.sensor_width_mm,
         sensor_height_mm=camera.sensor_height_mm,
         image_width_px=camera.image_width_px,
@@ -463,7 +472,7 @@ def requirement_for(camera: PinholeCamera, zoom: tuple[float, float] | None, req
     w, hs = camera.sensor_width_mm, camera.sensor_height_mm
     rotations = sorted({0.0, float(np.degrees(diagonal_rotation(w, hs)))})
     # one broadcast call over rotation x focal length x height (element for element the same numbers as a call per rotation)
-    p = sigmas(
+    roll, pitch = sigma_totals(
         camera,
         req,
         wave,
@@ -471,8 +480,8 @@ def requirement_for(camera: PinholeCamera, zoom: tuple[float, float] | None, req
         focal_length_mm=focals[None, :, None],
         rotation_rad=np.radians(np.array(rotations))[:, None, None],
     )
-    roll = np.broadcast_to(p.roll_sigma_rad, (len(rotations), len(focals), len(heights)))
-    pitch = np.broadcast_to(p.pitch_sigma_rad, roll.shape)
+    roll = np.broadcast_to(roll, (len(rotations), len(focals), len(heights)))
+    pitch = np.broadcast_to(pitch, roll.shape)
     shares = attitude_share(order, req, roll, pitch)
     ok = shares <= req.budget_share
     share_maps = dict(zip(rotations, shares))
