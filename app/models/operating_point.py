@@ -19,7 +19,7 @@ from app.models import earth
 from app.models import field_budget as fb
 from app.models.horizon import horizon_chord, sagitta_px, threshold_height
 from app.models.horizon_rotation import boundary_crossings, rotated_slope_mean_error
-from app.models.uncertainty import Propagation, gauss_propagation, gauss_sigma
+from app.models.uncertainty import Propagation, gauss_components, gauss_propagation, gauss_sigma
 
 WAVE_COMBINATIONS = ("quadrature", "max")
 """How the pixel and the wave image combine into the edge-location error (:func:`edge_error_mm`)."""
@@ -166,6 +166,8 @@ class OperatingPoint:
 
 def _limited_by(components: dict[str, np.ndarray]):
     names = list(components)
+    if all(np.ndim(v) == 0 for v in components.values()):  # one operating point: nothing to stack
+        return names[int(np.argmax([float(v) for v in components.values()]))]
     stacked = np.stack(np.broadcast_arrays(*components.values()))
     choice = np.asarray(names)[np.argmax(stacked, axis=0)]
     return str(choice) if choice.ndim == 0 else choice
@@ -196,9 +198,10 @@ def _split(variance, pixel, wave, combination):
     return variance * to_pixel, variance * (1.0 - to_pixel)
 
 
-def _slope_sigma(camera, f, rotation_rad, slope_rad, wave_image_mm, combination, convention, rho, m_f_mm, m_w_mm):
-    """Components of the sigma of a slope measured by one camera: eq. (3) rotated, edge error in m_alpha."""
-    edge, pixel, wave, _ = _edge_terms(camera, rotation_rad, slope_rad, wave_image_mm, combination)
+def _slope_sigma(edges, camera, f, rotation_rad, slope_rad, convention, rho, m_f_mm, m_w_mm, combination):
+    """Components of the sigma of a slope measured by one camera: eq. (3) rotated, edge error in m_alpha
+    (``edges``: the slope's :func:`_edge_terms`)."""
+    edge, pixel, wave, _ = edges
     p = rotated_slope_mean_error(
         slope_rad,
         *camera,
@@ -395,14 +398,17 @@ def _roll_pitch(
     dip = earth.horizon_dip(h, k, earth_radius_m, dip_model)
     total, pixel_part, wave_part = edge_error_mm(l, f, wave_height_m, distance, combination)
 
-    slope_args = (combination, convention, rho, m_f_mm, m_w_mm)
-    roll = _slope_sigma(camera, f, rotation_rad, roll_rad, wave_part, *slope_args)
+    slope_args = (convention, rho, m_f_mm, m_w_mm, combination)
+    roll_edges = _edge_terms(camera, rotation_rad, roll_rad, wave_part, combination)
+    roll = _slope_sigma(roll_edges, camera, f, rotation_rad, roll_rad, *slope_args)
     angle = np.asarray(pitch_slope_rad, dtype=float) + dip
 
     if rig == "dual":
-        pitch = _slope_sigma(camera, f, rotation_rad, pitch_slope_rad, wave_part, *slope_args)
+        pitch_edges = _edge_terms(camera, rotation_rad, pitch_slope_rad, wave_part, combination)
+        pitch = _slope_sigma(pitch_edges, camera, f, rotation_rad, pitch_slope_rad, *slope_args)
     else:
-        _, pixel, wave, crossing_sine = _edge_terms(camera, rotation_rad, roll_rad, wave_part, combination)
+        pitch_edges = None
+        _, pixel, wave, crossing_sine = roll_edges
         to_angle = np.sqrt((1.0 - rho) / 2.0) * crossing_sine * np.cos(angle) ** 2 / f
         edge_variance = (_combine(pixel, wave, combination) * to_angle) ** 2
         to_pixel, to_waves = _split(edge_variance, pixel, wave, combination)
@@ -411,7 +417,7 @@ def _roll_pitch(
         # the paper's eqs. (11)-(14) make the dip grow with k, which would all but remove the k term.
         d_dh, d_dk = earth.horizon_dip_partials(h, k, earth_radius_m, "effective_radius")
         # the edge parts are already angles (their partials 1); f, k and h enter with their partials
-        pitch = gauss_propagation(
+        pitch = gauss_components(
             {"pixel": 1.0, "waves": 1.0, "focal_length": np.sin(2.0 * angle) / (2.0 * f), "refraction": d_dk, "height": d_dh},
             {
                 "pixel": np.sqrt(to_pixel),
@@ -420,7 +426,7 @@ def _roll_pitch(
                 "refraction": refraction_k_sigma,
                 "height": height_sigma_m,
             },
-        ).components
+        )
     sight = (
         None
         if field is None
@@ -436,9 +442,9 @@ def _roll_pitch(
             pitch_slope_rad,
             angle,
             wave_height_m,
-            wave_part,
-            combination,
             rig,
+            roll_edges,
+            pitch_edges,
         )
     )
     if not full:
@@ -497,7 +503,8 @@ def _total(components: dict, field_terms: dict | None = None) -> np.ndarray:
 class _Sight:
     """What one operating point's field budget needs of the idealised computation (the camera as
     (W, H, n_p, n_rows), f and l [mm], h [m], k, R [m], psi, roll, pitch slope and pitch + dip [rad], the
-    wave height [m] and its image [mm], the wave combination and the rig)."""
+    wave height [m], the rig, and the :func:`_edge_terms` of the roll slope and of the pitch slope, None
+    under "single")."""
 
     camera: tuple
     f: np.ndarray
@@ -510,9 +517,9 @@ class _Sight:
     pitch_slope_rad: np.ndarray
     angle: np.ndarray
     wave_height_m: np.ndarray
-    wave_part: np.ndarray
-    combination: str
     rig: str
+    roll_edges: tuple
+    pitch_edges: tuple | None
 
 
 def _field(sight: _Sight, roll: dict, pitch: dict, t: fb.FieldTerms, propagate):
@@ -525,8 +532,7 @@ def _field(sight: _Sight, roll: dict, pitch: dict, t: fb.FieldTerms, propagate):
         sight.roll_rad,
         sight.pitch_slope_rad,
     )
-    angle, wave_height_m, wave_part = sight.angle, sight.wave_height_m, sight.wave_part
-    combination, rig = sight.combination, sight.rig
+    angle, wave_height_m, rig = sight.angle, sight.wave_height_m, sight.rig
     w, sensor_h = np.asarray(camera[0], dtype=float), np.asarray(camera[1], dtype=float)
     roll_rate, pitch_rate = fb.rates_rad_s(t, wave_height_m)
     q = t.open_horizon_fraction
@@ -562,12 +568,12 @@ def _field(sight: _Sight, roll: dict, pitch: dict, t: fb.FieldTerms, propagate):
         }
 
     roll_geometry, roll_waves = geometry(roll_rad)
-    roll_edges = _edge_terms(camera, rotation_rad, roll_rad, wave_part, combination)
+    roll_edges = sight.roll_edges
     roll_terms = fb.slope_terms(roll_geometry, t, roll_rate, pitch_rate, t.boresight_roll_rad)
     roll_p = propagate(detector_slope(roll, roll_rad, roll_geometry, roll_waves, roll_edges), roll_terms)
     if rig == "dual":
         pitch_geometry, pitch_waves = geometry(pitch_slope_rad)
-        pitch_edges = _edge_terms(camera, rotation_rad, pitch_slope_rad, wave_part, combination)
+        pitch_edges = sight.pitch_edges
         side = fb.FieldTerms(**{**vars(t), "boresight_roll_rad": t.boresight_pitch_rad})
         pitch_p = propagate(
             detector_slope(pitch, pitch_slope_rad, pitch_geometry, pitch_waves, pitch_edges),

@@ -74,10 +74,19 @@ def gauss_sigma(
     return np.sqrt(np.maximum(_variance(partials, sigmas, correlations)[2], 0.0))
 
 
+def gauss_components(partials: Mapping[str, np.ndarray], sigmas: Mapping[str, np.ndarray]) -> dict[str, np.ndarray]:
+    """The components |dy/dx_i| m_i of :func:`gauss_propagation` alone (the same numbers, without the total)."""
+    return {n: np.abs(s) for n, s in _signed(partials, sigmas).items()}
+
+
+def _signed(partials, sigmas):
+    return {n: np.asarray(partials[n], dtype=float) * np.asarray(sigmas[n], dtype=float) for n in partials}
+
+
 def _variance(partials, sigmas, correlations):
     """Signed terms dy/dx_i m_i, their covariance rows sum_j rho_ij (dy/dx_j m_j), and the variance of y."""
     names = list(partials)
-    signed = {n: np.asarray(partials[n], dtype=float) * np.asarray(sigmas[n], dtype=float) for n in names}
+    signed = _signed(partials, sigmas)
     if correlations:
         covar_row = {n: sum(_rho(correlations, n, m) * signed[m] for m in names) for n in names}
     else:  # independent inputs: each row of the covariance is the input's own term (the same sums, n instead of n^2)

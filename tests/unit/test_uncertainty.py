@@ -33,3 +33,17 @@ def test_kept_draws_are_read_only_and_an_unseeded_run_draws_afresh():
         kept[0, 0] = 0.0
     runs = {uncertainty.monte_carlo(lambda a: a, {"a": 0.0}, {"a": 1.0}, samples=500, seed=None)[1] for _ in range(3)}
     assert len(runs) == 3
+
+
+@pytest.mark.parametrize("correlations", [None, {("a", "b"): -0.4}])
+def test_the_total_and_the_components_alone_are_those_of_the_full_propagation(correlations):
+    rng = np.random.default_rng(5)
+    partials = {"a": rng.normal(size=(4, 1)), "b": 2.0, "c": rng.normal(size=3)}
+    sigmas = {"a": 0.3, "b": rng.uniform(0.1, 1.0, size=(4, 3)), "c": 1e-3}
+    full = uncertainty.gauss_propagation(partials, sigmas, correlations)
+    assert np.array_equal(uncertainty.gauss_sigma(partials, sigmas, correlations), full.total)
+    parts = uncertainty.gauss_components(partials, sigmas)
+    assert list(parts) == ["a", "b", "c"] and all(np.array_equal(parts[n], full.components[n]) for n in parts)
+    # and the total is the components' quadrature sum where nothing is correlated (an independent check)
+    if correlations is None:
+        assert np.allclose(full.total, np.sqrt(sum(v**2 for v in parts.values())), rtol=1e-14)

@@ -380,8 +380,8 @@ def _after(camera: PinholeCamera, req, wave: float, axis: str, att: s.AttitudeSi
         term = att.components_deg[att.limited_by]
         scaled = term * update[name] / getattr(req, name)
         return float(np.sqrt(max(att.sigma_deg**2 - term**2, 0.0) + scaled**2))
-    after = sigmas(camera, req.model_copy(update=update), wave)
-    return float(np.degrees(after.roll_sigma_rad if axis == "roll" else after.pitch_sigma_rad))
+    roll, pitch = sigma_totals(camera, req.model_copy(update=update), wave)
+    return float(np.degrees(roll if axis == "roll" else pitch))
 
 
 SCALED_BY_FIELDS = {n for v in SCALED_BY.values() for n in (v.values() if isinstance(v, dict) else (v,))}
