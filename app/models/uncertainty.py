@@ -111,24 +111,35 @@ def correlated_normals(
 
 def _correlate(names: list[str], sigmas: Mapping[str, float], correlations: Correlations | None, z: np.ndarray):
     """Independent standard normals ``z`` (samples x inputs) turned into the inputs' correlated deviates."""
-    corr = np.array([[_rho(correlations, a, b) for b in names] for a in names])
-    eigval, eigvec = np.linalg.eigh(corr)
-    root = eigvec * np.sqrt(np.clip(eigval, 0.0, None))
-    z = z @ root.T
-    return {n: z[:, i] * float(sigmas[n]) for i, n in enumerate(names)}
+    return _scale(names, sigmas, z @ _root(_correlation(names, correlations)).T)
+
+
+def _scale(names: list[str], sigmas: Mapping[str, float], unit: np.ndarray) -> dict[str, np.ndarray]:
+    return {n: unit[:, i] * float(sigmas[n]) for i, n in enumerate(names)}
+
+
+def _correlation(names: list[str], correlations: Correlations | None) -> tuple[tuple[float, ...], ...]:
+    return tuple(tuple(_rho(correlations, a, b) for b in names) for a in names)
+
+
+def _root(correlation: tuple[tuple[float, ...], ...]) -> np.ndarray:
+    """A square root of the correlation matrix by eigen-decomposition (a correlation of 1 allowed)."""
+    eigval, eigvec = np.linalg.eigh(np.array(correlation))
+    return eigvec * np.sqrt(np.clip(eigval, 0.0, None))
 
 
 KEPT_DRAWS = 250_000
-"""Largest seeded draw (samples x inputs) kept by :func:`_seeded_normals`: 2 MB each, eight kept, so a page's
+"""Largest seeded draw (samples x inputs) kept by :func:`_kept_deviates`: 2 MB each, eight kept, so a page's
 Monte Carlo checks (10 000 x 4 for the horizon, 20 000 x 2 for the celestial calibration) are drawn once per
 process while a one-off request of a million samples is not held in memory. A memory bound, not physics."""
 
 
 @lru_cache(maxsize=8)
-def _seeded_normals(seed: int, samples: int, inputs: int) -> np.ndarray:
-    """The standard normals a generator seeded ``seed`` draws first, as a read-only array: every Monte Carlo
-    of the same seed and size draws the same numbers, so they are drawn once."""
-    z = np.random.default_rng(seed).standard_normal((samples, inputs))
+def _kept_deviates(seed: int, samples: int, correlation: tuple[tuple[float, ...], ...]) -> np.ndarray:
+    """Unit deviates with the given correlation matrix from the standard normals a generator seeded ``seed``
+    draws first, as a read-only array: every Monte Carlo of the same seed, size and correlations draws
+    the same numbers, so they are drawn (and correlated) once."""
+    z = np.random.default_rng(seed).standard_normal((samples, len(correlation))) @ _root(correlation).T
     z.flags.writeable = False
     return z
 
@@ -157,7 +168,7 @@ def monte_carlo(
     """
     names = list(means)
     if seed is not None and samples * len(names) <= KEPT_DRAWS:
-        deviates = _correlate(names, sigmas, correlations, _seeded_normals(seed, samples, len(names)))
+        deviates = _scale(names, sigmas, _kept_deviates(seed, samples, _correlation(names, correlations)))
     else:
         deviates = correlated_normals(names, sigmas, correlations, samples, np.random.default_rng(seed))
     y = function(**{n: means[n] + deviates[n] for n in names})

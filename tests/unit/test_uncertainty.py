@@ -27,7 +27,7 @@ def test_kept_draws_equal_a_fresh_generator(samples, rho):
 
 
 def test_kept_draws_are_read_only_and_an_unseeded_run_draws_afresh():
-    kept = uncertainty._seeded_normals(11, 500, 3)
+    kept = uncertainty._kept_deviates(11, 500, ((1.0, 0.2), (0.2, 1.0)))
     assert not kept.flags.writeable
     with pytest.raises(ValueError):
         kept[0, 0] = 0.0
