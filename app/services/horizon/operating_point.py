@@ -222,7 +222,7 @@ def _attitude(sigma_rad, components: dict, shares: dict, limited_by: str, method
 def _pixel_limited_roll_deg(w, h, n_p, n_rows, f, rotation_deg, beta_deg, convention, rho, m_f_mm, m_w_mm) -> float:
     """m_beta of the paper's eq. (3) with the pixel alone: it depends on the camera and its errors, not on the height or
     the sea, so a new height or sea state takes it from this cache. [deg]"""
-    p = op.roll_pitch_sigma(
+    roll, _ = op.roll_pitch_sigma_totals(
         w,
         h,
         n_p,
@@ -237,7 +237,7 @@ def _pixel_limited_roll_deg(w, h, n_p, n_rows, f, rotation_deg, beta_deg, conven
         m_f_mm=m_f_mm,
         m_w_mm=m_w_mm,
     )
-    return float(np.degrees(p.roll_sigma_rad))
+    return float(np.degrees(roll))
 
 
 def evaluate(camera: PinholeCamera, req) -> s.OperatingPointResult:
