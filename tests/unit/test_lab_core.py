@@ -1,8 +1,13 @@
 """The horizon lab service: eq. (3) against the empirical sigma, the process pool, and photos."""
 
 import math
+import os
+import signal
 import struct
+import subprocess
+import sys
 import threading
+import time
 import zlib
 from dataclasses import replace
 
@@ -12,7 +17,18 @@ import pytest
 
 from app.models.camera import PinholeCamera
 from app.models.horizon_error import InputErrors, slope_mean_error
-from app.services.lab.core import LabPlan, PhotoRefused, analytic_m_beta_rad, measure_photo, monte_carlo, render
+from app.services.lab import core
+from app.services.lab.core import (
+    LabPlan,
+    MonteCarloRun,
+    PhotoRefused,
+    analytic_m_beta_rad,
+    measure_photo,
+    monte_carlo,
+    monte_carlo_runs,
+    render,
+)
+from app.settings import ROOT
 
 FC220 = PinholeCamera("DJI FC220", 6.16, 4.62, 4000, 3000, 5.0)
 SMALL_PLAN = LabPlan(camera=FC220, height_m=2.0, scale=0.1)  # 400 x 300
@@ -77,6 +93,64 @@ def test_process_pool_gives_the_numbers_of_one_process():
     for method in one.methods:
         np.testing.assert_array_equal(one.methods[method].errors_rad, two.methods[method].errors_rad)
         assert one.methods[method].std_rad == two.methods[method].std_rad
+
+
+def test_a_batch_of_runs_on_one_pool_gives_each_run_s_numbers_alone():
+    """A lab job's plan and sweep points share one queue of chunks: each run keeps the numbers it has
+    by itself in one process, whatever chunks of the other runs the workers took in between (3 + 3 chunks)."""
+    wavy = replace(SMALL_PLAN, wave_height_m=0.5)
+    runs = [MonteCarloRun(SMALL_PLAN, 7, chunk_size=3), MonteCarloRun(wavy, 5, chunk_size=2)]
+    calls = []
+    batch = monte_carlo_runs(runs, seed=9, methods=("line_fit", "robust"), workers=2, progress=lambda d, t: calls.append((d, t)))
+    alone = [monte_carlo(r.plan, r.n, seed=9, methods=("line_fit", "robust"), workers=1) for r in runs]
+    for together, by_itself in zip(batch, alone):
+        assert together.n_done == by_itself.n_done and not together.cancelled and together.workers == 2
+        for method in by_itself.methods:
+            np.testing.assert_array_equal(together.methods[method].errors_rad, by_itself.methods[method].errors_rad)
+    assert [t for _, t in calls] == [12] * 6 and [d for d, _ in calls] == sorted(d for d, _ in calls) and calls[-1] == (12, 12)
+
+
+def test_the_pool_is_kept_between_runs_and_a_dead_process_s_pool_is_replaced():
+    monte_carlo(SMALL_PLAN, 2, seed=1, methods=("line_fit",), workers=2, chunk_size=1)
+    pool = core.warm_pool(2)
+    again = monte_carlo(SMALL_PLAN, 2, seed=1, methods=("line_fit",), workers=2, chunk_size=1)
+    assert core.warm_pool(2) is pool and again.n_done == 2
+    for pid in list(pool._processes):  # killed while idle, as the kernel's out-of-memory killer may
+        os.kill(pid, signal.SIGKILL)
+    for process in list(pool._processes.values()):
+        process.join(10)
+    after = monte_carlo(SMALL_PLAN, 2, seed=1, methods=("line_fit",), workers=2, chunk_size=1)
+    assert after.n_done == 2 and core.warm_pool(2) is not pool
+    np.testing.assert_array_equal(after.methods["line_fit"].errors_rad, again.methods["line_fit"].errors_rad)
+
+
+OWNER = """
+import sys
+from app.models.camera import PinholeCamera
+from app.services.lab import core
+plan = core.LabPlan(camera=PinholeCamera("c", 6.16, 4.62, 4000, 3000, 5.0), height_m=2.0, scale=0.1)
+core.monte_carlo(plan, 2, methods=("line_fit",), workers=2, chunk_size=1)
+print(" ".join(str(pid) for pid in core.warm_pool(2)._processes), flush=True)
+sys.stdin.read()
+"""
+
+
+def test_a_kept_pool_ends_with_the_process_that_started_it_even_when_that_is_killed():
+    """A server stopped by a signal runs no exit handler (uvicorn re-raises SIGTERM after its shutdown):
+    its pool's processes must not wait on for good."""
+    owner = subprocess.Popen([sys.executable, "-c", OWNER], stdin=subprocess.PIPE, stdout=subprocess.PIPE, cwd=ROOT, text=True)
+    try:
+        pids = [int(pid) for pid in owner.stdout.readline().split()]
+        assert len(pids) == 2 and all(core._running(pid) for pid in pids)
+    finally:
+        owner.kill()
+        owner.wait()
+        owner.stdout.close()
+        owner.stdin.close()
+    deadline = time.monotonic() + 30
+    while any(core._running(pid) for pid in pids) and time.monotonic() < deadline:
+        time.sleep(0.1)
+    assert not any(core._running(pid) for pid in pids)
 
 
 def test_progress_is_reported_and_a_run_can_be_cancelled():

@@ -3,8 +3,8 @@
 :func:`analysis` is the registry's run (the page, its JSON twin, its PDF and ``POST
 /api/v1/lab/analysis``): a plan already computed comes from the cache at once, a small one is run
 there and then, a larger one is refused naming ``n`` (it is a job: :func:`start_job`, which the page
-starts by itself). A run is the core's Monte Carlo (:func:`app.services.lab.core.monte_carlo`)
-at the plan, then a small sweep of sea states and heights at fewer images, beside eq. (3) and the
+starts by itself). A run is the core's Monte Carlo (:func:`app.services.lab.core.monte_carlo_runs`)
+at the plan and, in the same batch, a small sweep of sea states and heights at fewer images, beside eq. (3) and the
 planner's operating-point sigma for the same camera, as rendered. With field errors switched on the
 planner's sigma is the field budget with those terms alone, and each image is rendered a second time
 without them, so that the run measures what they add (:func:`_field_check`).
@@ -41,9 +41,10 @@ from app.services.lab.cluster import client_for, monte_carlo_on_cluster
 from app.services.lab.core import (
     LabPlan,
     MonteCarloResult,
+    MonteCarloRun,
     PhotoRefused,
     added_sigma,
-    monte_carlo,
+    monte_carlo_runs,
     plan_dip_rad,
     plan_geometry,
     render,
@@ -339,20 +340,17 @@ def _methods(mc: MonteCarloResult, eq3_deg: float) -> list[s.MethodResult]:
     ]
 
 
-def _monte_carlo(
-    plan: LabPlan, n: int, req: s.LabRequest, pixels: int, progress, cancelled, paired: bool = False
-) -> MonteCarloResult:
+def _monte_carlo(runs: list[MonteCarloRun], req: s.LabRequest, pixels: int, progress, cancelled) -> list[MonteCarloResult]:
+    """The plan's run and its sweep points as one batch, on the cluster or the local pool."""
     scheduler = get_settings().dask_scheduler
     if scheduler:
-        return monte_carlo_on_cluster(
-            client_for(scheduler), plan, n, req.seed, req.methods, progress, cancelled, CLUSTER_CHUNK, paired
-        )
-    workers = 1 if n * pixels * (2 if paired else 1) < POOL_MIN_PIXELS else os.cpu_count() or 1
+        runs = [replace(run, chunk_size=CLUSTER_CHUNK) for run in runs]
+        return monte_carlo_on_cluster(client_for(scheduler), runs, req.seed, req.methods, progress, cancelled)
+    images = sum(run.n * (2 if run.paired else 1) for run in runs)
+    workers = 1 if images * pixels < POOL_MIN_PIXELS else os.cpu_count() or 1
     # small chunks: progress moves often and a cancel waits for little work in flight
-    chunk = max(2, min(10, math.ceil(n / (6 * workers))))
-    return monte_carlo(
-        plan, n, req.seed, req.methods, workers=workers, progress=progress, cancelled=cancelled, chunk_size=chunk, paired=paired
-    )
+    runs = [replace(run, chunk_size=max(2, min(10, math.ceil(run.n / (6 * workers))))) for run in runs]
+    return monte_carlo_runs(runs, req.seed, req.methods, workers=workers, progress=progress, cancelled=cancelled)
 
 
 def run_plan(
@@ -361,38 +359,22 @@ def run_plan(
     progress: Callable[[int, int], None] | None = None,
     cancelled: Callable[[], bool] | None = None,
 ) -> s.LabResult:
-    """The whole lab run of a plan: the Monte Carlo at the plan, then the sweep, then what they say."""
+    """The whole lab run of a plan: the Monte Carlo at the plan and the sweep's (one batch of runs, the
+    plan's first), then what they say."""
     camera, plan, work = prepare(catalog, req)
     start = time.perf_counter()
-    done_before = 0
-
-    def report(done: int, _total: int) -> None:
-        if progress is not None:
-            progress(done_before + done, work.total_images)
-
-    main = _monte_carlo(plan, req.n, req, work.pixels_per_image, report, cancelled, paired=field_on(req))
-    done_before = main.n_done
+    sweep = [spec for spec in work.sweep if not _is_plan(spec, plan)]
+    runs = [MonteCarloRun(plan, req.n, paired=field_on(req))] + [
+        MonteCarloRun(replace(plan, wave_height_m=spec.wave_height_m, height_m=spec.height_m), work.sweep_images)
+        for spec in sweep
+    ]
+    results = _monte_carlo(runs, req, work.pixels_per_image, progress, cancelled)
+    main, of_spec = results[0], dict(zip(sweep, results[1:]))
     rendered = _rendered_camera(camera, plan)
     g = plan_geometry(plan)
     points: list[s.SweepPoint] = []
-    stopped = main.cancelled
     for spec in work.sweep:
-        if _is_plan(spec, plan):
-            mc = main
-        elif stopped or (cancelled is not None and cancelled()):
-            stopped = True
-            continue
-        else:
-            mc = _monte_carlo(
-                replace(plan, wave_height_m=spec.wave_height_m, height_m=spec.height_m),
-                work.sweep_images,
-                req,
-                work.pixels_per_image,
-                report,
-                cancelled,
-            )
-            done_before += mc.n_done
-            stopped = stopped or mc.cancelled
+        mc = main if _is_plan(spec, plan) else of_spec[spec]
         if mc.n_done < 2:
             continue
         # the sweep renders heights below the crests too; the planner's sigma there is drawn, not advised
@@ -413,6 +395,7 @@ def run_plan(
                 / float(horizon_distance(spec.height_m, plan.refraction_k, plan.earth_radius_m)),
             )
         )
+    stopped = any(r.cancelled for r in results)
     return _result(catalog, req, camera, plan, main, points, stopped, time.perf_counter() - start)
 
 

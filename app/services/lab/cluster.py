@@ -2,7 +2,8 @@
 
 The run is embarrassingly parallel: image i is rendered from ``SeedSequence(seed).spawn(n)[i]``, and
 :func:`app.services.lab.core._run_chunk` is a pure, picklable function of a chunk of seeds. Here
-the chunks go to the cluster with ``client.map`` (the plan scattered once), progress comes from
+the chunks of every run of a batch (a lab job's plan and its sweep points) go to the cluster at once
+with ``client.map`` (each plan scattered once), progress comes from
 ``as_completed``, a cancel (or the job's deadline) ``client.cancel``s what has not run, and the rows
 are reduced to per-detector statistics exactly as the local pool does, so the same seed gives the
 same numbers on one machine or many.
@@ -16,10 +17,8 @@ import threading
 import time
 from collections.abc import Callable, Sequence
 
-import numpy as np
-
 from app.models.horizon_detect import DETECTORS
-from app.services.lab.core import MAX_IMAGES, LabPlan, MonteCarloResult, _run_chunk, run_result
+from app.services.lab.core import MonteCarloResult, MonteCarloRun, _run_chunk, batch_results, checked_methods, run_chunks
 
 _CLIENTS: dict[str, object] = {}
 _LOCK = threading.Lock()
@@ -47,51 +46,43 @@ def close_clients() -> None:
 
 def monte_carlo_on_cluster(
     client,
-    plan: LabPlan,
-    n: int,
+    runs: Sequence[MonteCarloRun],
     seed: int = 0,
     methods: Sequence[str] = DETECTORS,
     progress: Callable[[int, int], None] | None = None,
     cancelled: Callable[[], bool] | None = None,
-    chunk_size: int = 10,
-    paired: bool = False,
-) -> MonteCarloResult:
-    """:func:`app.services.lab.core.monte_carlo` with its chunks on the cluster of ``client``.
+) -> list[MonteCarloResult]:
+    """:func:`app.services.lab.core.monte_carlo_runs` with its chunks on the cluster of ``client``.
 
-    Same parameters and the same :class:`MonteCarloResult` (``workers``: the cluster's threads);
-    ``cancelled`` is polled as each chunk comes back.
+    Same parameters and the same :class:`MonteCarloResult` of each run (``workers``: the cluster's
+    threads); ``cancelled`` is polled as each chunk comes back.
     """
     from distributed import as_completed
 
-    if not 1 <= n <= MAX_IMAGES:
-        raise ValueError(f"n must be between 1 and {MAX_IMAGES}")
-    unknown = set(methods) - set(DETECTORS)
-    if unknown:
-        raise ValueError(f"unknown detectors {sorted(unknown)}; choose from {DETECTORS}")
-    methods = tuple(methods)
-    seeds = np.random.SeedSequence(seed).spawn(n)
-    starts = list(range(0, n, chunk_size))
+    methods = checked_methods(methods)
+    chunks = run_chunks(runs, seed, 1)
+    total = sum(run.n for run in runs)
     start = time.perf_counter()
-    shared = client.scatter(plan, broadcast=True)
+    plans = [client.scatter(run.plan, broadcast=True) for run in runs]
     futures = client.map(
         _run_chunk,
-        [shared] * len(starts),
-        [methods] * len(starts),
-        [seeds[i : i + chunk_size] for i in starts],
-        [paired] * len(starts),
+        [plans[index] for index, _, _ in chunks],
+        [methods] * len(chunks),
+        [seeds for _, _, seeds in chunks],
+        [runs[index].paired for index, _, _ in chunks],
         pure=False,
     )
-    index_of = {f.key: i for i, f in zip(starts, futures)}
-    results: dict[int, list[dict]] = {}
+    key_of = {f.key: (index, first) for (index, first, _), f in zip(chunks, futures)}
+    rows: dict[tuple[int, int], list[dict]] = {}
     stop = False
     try:
         for future in as_completed(futures, loop=client.loop):
-            results[index_of[future.key]] = future.result()
+            rows[key_of[future.key]] = future.result()
             if progress is not None:
-                progress(sum(len(r) for r in results.values()), n)
+                progress(sum(len(r) for r in rows.values()), total)
             if cancelled is not None and cancelled():
-                stop = len(results) < len(futures)
+                stop = len(rows) < len(futures)
                 break
     finally:
         client.cancel([f for f in futures if not f.done()])
-    return run_result(plan, methods, results, n, seed, sum(client.nthreads().values()), stop, start)
+    return batch_results(runs, methods, rows, seed, sum(client.nthreads().values()), stop, start)

@@ -1,17 +1,21 @@
 """The horizon image lab: render what a planned camera would see, detect it, measure m_beta empirically.
 
 Pure functions (no web framework): :func:`render` one image, :func:`monte_carlo` over N seeded
-images on a process pool, and :func:`measure_photo` for a user's own picture (from
-:mod:`app.services.lab.photo`, with :class:`PhotoRefused`). Angles here are in degrees where a
-person gives them (``_deg`` names); results carry radians (``_rad``) as the models do.
+images on a process pool (:func:`monte_carlo_runs`: several runs as one queue on a pool kept warm),
+and :func:`measure_photo` for a user's own picture (from :mod:`app.services.lab.photo`, with
+:class:`PhotoRefused`). Angles here are in degrees where a person gives them (``_deg`` names); results
+carry radians (``_rad``) as the models do.
 """
 
+import ctypes
 import math
 import multiprocessing
 import os
+import threading
 import time
 from collections.abc import Callable, Sequence
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass, field, replace
 
 import cv2
@@ -32,12 +36,14 @@ __all__ = [
     "LabPlan",
     "MethodStats",
     "MonteCarloResult",
+    "MonteCarloRun",
     "PhotoMeasurement",
     "PhotoRefused",
     "added_sigma",
     "analytic_m_beta_rad",
     "measure_photo",
     "monte_carlo",
+    "monte_carlo_runs",
     "plan_dip_rad",
     "plan_geometry",
     "render",
@@ -343,9 +349,59 @@ def _run_chunk(plan: LabPlan, methods: tuple[str, ...], seeds: list[np.random.Se
     return [_one_image(plan, geometry, methods, s, paired) for s in seeds]
 
 
-def _worker_init():
+ORPHAN_POLL_S = 1.0
+"""How often a pool process looks whether the process that started its pool still runs. [s]"""
+
+
+def _running(pid: int) -> bool:
+    try:
+        with open(f"/proc/{pid}/stat") as f:
+            return f.read().rsplit(")", 1)[1].split()[0] != "Z"
+    except FileNotFoundError:
+        return False
+    except OSError:  # no /proc: whether the pid exists
+        try:
+            os.kill(pid, 0)
+        except ProcessLookupError:
+            return False
+        return True
+
+
+def _end_with(pid: int) -> None:
+    while _running(pid):
+        time.sleep(ORPHAN_POLL_S)
+    os._exit(0)
+
+
+POOL_MMAP_THRESHOLD_B = 32 << 20
+"""A pool process takes arrays up to this size from its heap rather than from pages mapped for each: glibc's
+own ceiling for its sliding threshold (DEFAULT_MMAP_THRESHOLD_MAX, 64-bit), set from the start. [B]"""
+POOL_TRIM_THRESHOLD_B = 128 << 20
+"""Free heap a pool process keeps for its next image rather than giving it back to the kernel: several
+images' arrays at quarter scale (about 17 MB of fresh pages an image of the FC220 with glibc's defaults). [B]"""
+_M_TRIM_THRESHOLD, _M_MMAP_THRESHOLD = -1, -3  # glibc's malloc.h
+
+
+def _keep_heap() -> None:
+    """Tell glibc's malloc to keep the memory one image frees for the next. With its defaults a pool
+    process gave its heap back after every image and the kernel zeroed fresh pages for the next:
+    4 400 page faults an image of the FC220 at quarter scale, a third of its processor time."""
+    try:
+        mallopt = ctypes.CDLL(None).mallopt
+    except (OSError, AttributeError):  # not glibc: its allocator as it is
+        return
+    mallopt(_M_MMAP_THRESHOLD, POOL_MMAP_THRESHOLD_B)
+    mallopt(_M_TRIM_THRESHOLD, POOL_TRIM_THRESHOLD_B)
+
+
+def _worker_init(owner_pid: int):
     # one process per core already; OpenCV's own threads would only compete
     cv2.setNumThreads(1)
+    _keep_heap()
+    # a kept pool's processes wait on a queue whose writing end they hold themselves, and each holds the
+    # fork server open: a server ended by a signal (uvicorn re-raises SIGTERM after its shutdown, past
+    # every exit handler) would leave them and the fork server behind for good
+    threading.Thread(target=_end_with, args=(owner_pid,), name="lab-pool-owner-watch", daemon=True).start()
 
 
 def _statistics(method: str, rows: list[dict]) -> MethodStats:
@@ -375,6 +431,38 @@ def _statistics(method: str, rows: list[dict]) -> MethodStats:
         base_errors_rad=off_beta,
         base_pitch_errors_rad=off_pitch,
     )
+
+
+@dataclass(frozen=True)
+class MonteCarloRun:
+    """One run of a batch (:func:`monte_carlo_runs`): ``n`` images of ``plan``, image i seeded by
+    ``SeedSequence(seed).spawn(n)[i]`` with the batch's seed; ``paired`` and ``chunk_size`` as in
+    :func:`monte_carlo` (``chunk_size`` None: n / (4 workers), at most 25)."""
+
+    plan: LabPlan
+    n: int
+    paired: bool = False
+    chunk_size: int | None = None
+
+
+def run_chunks(runs: Sequence[MonteCarloRun], seed: int, workers: int) -> list[tuple[int, int, list[np.random.SeedSequence]]]:
+    """The batch's tasks, (run, first image, seeds), every run's in order and run after run: the same
+    for the local pool and a cluster. ValueError for a run of more than :data:`MAX_IMAGES`."""
+    chunks = []
+    for index, run in enumerate(runs):
+        if not 1 <= run.n <= MAX_IMAGES:
+            raise ValueError(f"n must be between 1 and {MAX_IMAGES}")
+        size = run.chunk_size or max(1, min(25, math.ceil(run.n / (4 * workers))))
+        seeds = np.random.SeedSequence(seed).spawn(run.n)
+        chunks += [(index, i, seeds[i : i + size]) for i in range(0, run.n, size)]
+    return chunks
+
+
+def checked_methods(methods: Sequence[str]) -> tuple[str, ...]:
+    unknown = set(methods) - set(DETECTORS)
+    if unknown:
+        raise ValueError(f"unknown detectors {sorted(unknown)}; choose from {DETECTORS}")
+    return tuple(methods)
 
 
 def run_result(
@@ -408,6 +496,124 @@ def run_result(
     )
 
 
+def batch_results(
+    runs: Sequence[MonteCarloRun],
+    methods: tuple[str, ...],
+    rows: dict[tuple[int, int], list[dict]],
+    seed: int,
+    workers: int,
+    stopped: bool,
+    start: float,
+) -> list[MonteCarloResult]:
+    """Each run's result from the batch's rows by (run, first image); a run is cancelled when the batch
+    stopped before all its images were done."""
+    results = []
+    for index, run in enumerate(runs):
+        mine = {i: r for (k, i), r in rows.items() if k == index}
+        short = sum(len(r) for r in mine.values()) < run.n
+        results.append(run_result(run.plan, methods, mine, run.n, seed, workers, stopped and short, start))
+    return results
+
+
+_POOLS: dict[tuple[int, int], ProcessPoolExecutor] = {}
+_POOLS_LOCK = threading.Lock()
+
+
+def warm_pool(workers: int) -> ProcessPoolExecutor:
+    """This process's pool of ``workers`` processes, started at the first run and kept between runs.
+
+    A pool started for every run cost each sweep point of a lab job its start and its tail (one worker
+    idle while the other finishes the run's last chunk): a tenth of the job's time at 14 images a
+    point. Its processes are forked from the fork server (:mod:`app.services.child`, the lab
+    imported) and wait idle between runs; they end with this process, however it ends (within
+    :data:`ORPHAN_POLL_S` of a kill).
+    """
+    key = (os.getpid(), workers)  # a forked process does not inherit its parent's pool
+    with _POOLS_LOCK:
+        pool = _POOLS.get(key)
+        if pool is None:
+            context = multiprocessing.get_context("forkserver")
+            pool = _POOLS[key] = ProcessPoolExecutor(
+                max_workers=workers, mp_context=context, initializer=_worker_init, initargs=(os.getpid(),)
+            )
+        return pool
+
+
+def _drop_pool(workers: int, pool: ProcessPoolExecutor) -> None:
+    with _POOLS_LOCK:
+        if _POOLS.get((os.getpid(), workers)) is pool:
+            del _POOLS[(os.getpid(), workers)]
+    pool.shutdown(wait=False, cancel_futures=True)
+
+
+def monte_carlo_runs(
+    runs: Sequence[MonteCarloRun],
+    seed: int = 0,
+    methods: Sequence[str] = DETECTORS,
+    workers: int | None = None,
+    progress: Callable[[int, int], None] | None = None,
+    cancelled: Callable[[], bool] | None = None,
+) -> list[MonteCarloResult]:
+    """Several Monte Carlo runs as one queue of chunks on one warm pool (:func:`warm_pool`).
+
+    The workers go from one run's chunks to the next's without waiting for a run's last chunk, so a
+    lab job's plan and its sweep points cost the images alone. Each run's numbers are those of
+    :func:`monte_carlo` on it. ``progress(done, total)`` counts the images of all runs; after a cancel
+    no further chunk starts, and each run's result covers its images done (``cancelled`` on the runs
+    left short). ``wall_s`` of every result: the batch until its results are assembled.
+    """
+    methods = checked_methods(methods)
+    workers = max(1, os.cpu_count() or 1) if workers is None else max(1, int(workers))
+    chunks = run_chunks(runs, seed, workers)
+    total = sum(run.n for run in runs)
+    rows: dict[tuple[int, int], list[dict]] = {}
+    stop = False
+    start = time.perf_counter()
+
+    def finished(key: tuple[int, int], chunk_rows: list[dict]):
+        rows[key] = chunk_rows
+        if progress is not None:
+            progress(sum(len(r) for r in rows.values()), total)
+
+    if workers == 1:
+        for index, first, chunk in chunks:
+            if cancelled is not None and cancelled():
+                stop = True
+                break
+            run = runs[index]
+            finished((index, first), _run_chunk(run.plan, methods, chunk, run.paired))
+    else:
+        pool, fresh = warm_pool(workers), False
+        queue, running = list(chunks), {}
+        while queue or running:
+            if cancelled is not None and cancelled():
+                stop = True
+            while queue and not stop and len(running) < 2 * workers:
+                index, first, chunk = queue[0]
+                run = runs[index]
+                try:
+                    future = pool.submit(_run_chunk, run.plan, methods, chunk, run.paired)
+                except BrokenProcessPool:
+                    # a process of the kept pool died while it waited (killed, out of memory): one new pool
+                    _drop_pool(workers, pool)
+                    if fresh or running or rows:
+                        raise
+                    pool, fresh = warm_pool(workers), True
+                    continue
+                running[future] = queue.pop(0)[:2]
+            if not running:
+                break
+            done, _ = wait(running, return_when=FIRST_COMPLETED)
+            for future in done:
+                try:
+                    chunk_rows = future.result()
+                except BrokenProcessPool:
+                    _drop_pool(workers, pool)  # a process died in this run: the next run starts a new pool
+                    raise
+                finished(running.pop(future), chunk_rows)
+    return batch_results(runs, methods, rows, seed, workers, stop, start)
+
+
 def monte_carlo(
     plan: LabPlan,
     n: int,
@@ -436,7 +642,7 @@ def monte_carlo(
         Called after every finished chunk.
     cancelled : callable() -> bool, optional
         Polled between chunks; when it returns True no further chunk starts and the result covers
-        the images done so far (``cancelled`` set).
+        the images done so far (``cancelled`` set when that is fewer than n).
     chunk_size : int, optional
         Images per task; default n / (4 workers), at most 25.
     paired : bool
@@ -447,44 +653,5 @@ def monte_carlo(
     -------
     MonteCarloResult
     """
-    if not 1 <= n <= MAX_IMAGES:
-        raise ValueError(f"n must be between 1 and {MAX_IMAGES}")
-    unknown = set(methods) - set(DETECTORS)
-    if unknown:
-        raise ValueError(f"unknown detectors {sorted(unknown)}; choose from {DETECTORS}")
-    methods = tuple(methods)
-    workers = max(1, os.cpu_count() or 1) if workers is None else max(1, int(workers))
-    size = chunk_size or max(1, min(25, math.ceil(n / (4 * workers))))
-    seeds = np.random.SeedSequence(seed).spawn(n)
-    chunks = [(i, seeds[i : i + size]) for i in range(0, n, size)]
-    results: dict[int, list[dict]] = {}
-    stop = False
-    start = time.perf_counter()
-
-    def finished(index: int, rows: list[dict]):
-        results[index] = rows
-        if progress is not None:
-            progress(sum(len(r) for r in results.values()), n)
-
-    if workers == 1:
-        for index, chunk in chunks:
-            if cancelled is not None and cancelled():
-                stop = True
-                break
-            finished(index, _run_chunk(plan, methods, chunk, paired))
-    else:
-        context = multiprocessing.get_context("forkserver")
-        with ProcessPoolExecutor(max_workers=workers, mp_context=context, initializer=_worker_init) as pool:
-            queue, running = list(chunks), {}
-            while queue or running:
-                if cancelled is not None and cancelled():
-                    stop = True
-                while queue and not stop and len(running) < 2 * workers:
-                    index, chunk = queue.pop(0)
-                    running[pool.submit(_run_chunk, plan, methods, chunk, paired)] = index
-                if not running:
-                    break
-                done, _ = wait(running, return_when=FIRST_COMPLETED)
-                for future in done:
-                    finished(running.pop(future), future.result())
-    return run_result(plan, methods, results, n, seed, workers, stop, start)
+    run = MonteCarloRun(plan, n, paired, chunk_size)
+    return monte_carlo_runs([run], seed, methods, workers, progress, cancelled)[0]
