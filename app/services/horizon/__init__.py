@@ -140,14 +140,15 @@ def slope_monte_carlo_deg(camera: PinholeCamera, options: s.ErrorOptions, beta_d
     )
 
 
-def _mean_error(camera: PinholeCamera, options: s.ErrorOptions, beta_deg: float) -> s.HorizonMeanErrorResult:
+def _mean_error(camera: PinholeCamera, options: s.ErrorOptions, beta_deg: float, p: Propagation | None = None):
+    """The key m_beta of a plan; ``p``: its :func:`slope_error_curve` at ``beta_deg``, if already computed."""
     psi, beta = np.radians(options.rotation_deg), np.radians(beta_deg)
     chord = float(usable_chord(camera.sensor_width_mm, camera.sensor_height_mm, psi, beta))
     camera_args, errors = _slope_inputs(camera, options)
     # eq. (1)'s w is the matrix side the horizon spans (the height past the corner), its slope taken to that side
     g = rotated_slope_geometry(beta, *camera_args, **errors)
     across, slope = float(g.across_mm), float(g.slope_rad)
-    p = slope_error_curve(camera, options, beta_deg)
+    p = slope_error_curve(camera, options, beta_deg) if p is None else p
     return s.HorizonMeanErrorResult(
         m_beta_deg=float(_deg(p.total)),
         components_deg=s.HorizonComponents(**{n: float(_deg(p.components[n])) for n in INPUTS}),
@@ -280,10 +281,17 @@ def _slope_curves(camera: PinholeCamera, zoom, req: s.HorizonAnalysisRequest) ->
 
 def _at_beta(camera: PinholeCamera, zoom, req: s.HorizonAnalysisRequest, slopes: _Slopes) -> _AtBeta:
     def compute() -> _AtBeta:
-        sweep = slope_error_curve(camera, req, req.beta_deg, focal_length_mm=slopes.focal_sweep).total
+        # one call over the focal sweep, then the plan's focal length unrotated and at the advised rotation
+        n, f = len(slopes.focal_sweep), camera.focal_length_mm
+        focals = np.append(slopes.focal_sweep, [f, f])
+        rotations = np.append(np.full(n + 1, req.rotation_deg), slopes.rotation.rotation_deg)
+        at = slope_error_curve(camera, req, req.beta_deg, focal_length_mm=focals, rotation_deg=rotations)
+        sweep, rotated = at.total[:n], at.total[n + 1]
         f_best = float(slopes.focal_sweep[np.argmin(sweep)]) if slopes.is_zoom else camera.focal_length_mm
-        rotated = slope_error_curve(camera, req, req.beta_deg, rotation_deg=slopes.rotation.rotation_deg).total
-        key = _mean_error(camera, req, req.beta_deg)
+        here = Propagation(
+            at.total[n], {k: v[n] for k, v in at.components.items()}, {k: v[n] for k, v in at.contribution_pct.items()}
+        )
+        key = _mean_error(camera, req, req.beta_deg, here)
         # the best focal length is often the one in use (the long end of a zoom): its m_beta is then the key's
         best = camera.with_focal_length(f_best)
         return _AtBeta(
