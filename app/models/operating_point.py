@@ -166,7 +166,7 @@ class OperatingPoint:
 
 def _limited_by(components: dict[str, np.ndarray]):
     names = list(components)
-    if all(np.ndim(v) == 0 for v in components.values()):  # one operating point: nothing to stack
+    if all(getattr(v, "ndim", 0) == 0 for v in components.values()):  # one operating point: nothing to stack
         return names[int(np.argmax([float(v) for v in components.values()]))]
     stacked = np.stack(np.broadcast_arrays(*components.values()))
     choice = np.asarray(names)[np.argmax(stacked, axis=0)]
