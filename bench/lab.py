@@ -13,7 +13,9 @@ bare, ...) so that both see the same load; each job a new seed, past the result 
 Beside the wall clock, the processor time: the bare loop's own, and the job's in every process under
 this one (the server, its fork server and the pool workers it forks and reaps). On a machine whose
 other work swings the load, the processor time says what the job costs beyond the images; the wall
-clock what a user waits.
+clock what a user waits. The bare loop runs with glibc's malloc as it comes; the pool's processes keep
+the heap an image frees for the next (:func:`app.services.lab.core._keep_heap`), which is why the job
+can take less processor time than its bare loop.
 """
 
 import math
@@ -39,8 +41,9 @@ Row = tuple[str, str, str, str]
 
 JOB = {"camera": "dji-fc220", "n": 200, "scale": 0.25}
 """The lab page's default plan (200 images at quarter scale), the row of the performance targets."""
-PAIRS = 2
-"""Job and bare-loop runs, alternated: a pair takes about two minutes on two cores."""
+PAIRS = 3
+"""Job and bare-loop runs, alternated (three: the median leaves out the first job of a fresh server, which
+starts its pool); a pair takes 20 to 60 s on two cores, by their load."""
 POLL_S = 0.25
 """How often the bench asks for the job's status (the lab page asks every 500 ms). [s]"""
 
