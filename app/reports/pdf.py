@@ -57,6 +57,7 @@ def new_renderer(settings: Settings) -> PdfRenderer:
         max_pages=settings.pdf_pages,
         max_queue=settings.pdf_queue,
         deadline_s=settings.pdf_deadline_s,
+        nice=settings.pdf_nice,
     )
 
 

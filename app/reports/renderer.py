@@ -30,6 +30,7 @@ import asyncio
 import contextlib
 import logging
 import math
+import os
 import tempfile
 import threading
 from collections.abc import Awaitable, Callable
@@ -44,11 +45,10 @@ log = logging.getLogger(__name__)
 
 Paper = Literal["a4", "letter"]
 
-CHROMIUM_ARGS = [
-    *CHROMIUM_FLAGS,
-    # lets a test (or an operator) find this browser among other Chromiums
-    "--optonav-pdf-renderer",
-]
+RENDERER_MARKER = "--optonav-pdf-renderer"
+"""A flag on the report browser's command line that lets the renderer, a test or an operator find it
+among other Chromiums."""
+CHROMIUM_ARGS = [*CHROMIUM_FLAGS, RENDERER_MARKER]
 PDF_FORMAT = {"a4": "A4", "letter": "Letter"}
 MARGIN_MM = {"top": 14, "right": 14, "bottom": 16, "left": 14}
 PAPER_WIDTH_MM = {"a4": 210.0, "letter": 215.9}
@@ -95,6 +95,72 @@ class ClientGone(RendererUnavailable):
     """The client closed the connection; its report was cancelled and nobody will read this."""
 
 
+def _process_tree() -> dict[int, list[int]]:
+    """Children of each process, from ``/proc`` (Linux)."""
+    children: dict[int, list[int]] = {}
+    for entry in os.scandir("/proc"):
+        if not entry.name.isdigit():
+            continue
+        try:
+            with open(f"/proc/{entry.name}/stat", "rb") as f:
+                stat = f.read()
+        except OSError:  # ended meanwhile
+            continue
+        parent = int(stat[stat.rindex(b")") + 2 :].split()[1])
+        children.setdefault(parent, []).append(int(entry.name))
+    return children
+
+
+def _browser_processes() -> tuple[list[int], list[int]]:
+    """This process' report browsers (their main processes) and every process of theirs (zygotes,
+    renderers, utilities), from ``/proc``."""
+    tree = _process_tree()
+    ours, stack = [], list(tree.get(os.getpid(), []))
+    while stack:  # this process' descendants: Playwright's driver and the browsers it launched
+        pid = stack.pop()
+        ours.append(pid)
+        stack += tree.get(pid, [])
+    browsers = []
+    for pid in ours:
+        try:
+            with open(f"/proc/{pid}/cmdline", "rb") as f:
+                args = f.read().split(b"\0")
+        except OSError:
+            continue
+        if RENDERER_MARKER.encode() in args and not any(a.startswith(b"--type=") for a in args):
+            browsers.append(pid)
+    found, stack = [], list(browsers)
+    while stack:
+        pid = stack.pop()
+        found.append(pid)
+        stack += tree.get(pid, [])
+    return browsers, found
+
+
+def lower_browser_priority(nice: int) -> None:
+    """Run this process' report browser at ``nice``.
+
+    Playwright starts the browser in a session of its own, which Linux schedules as a group of its own
+    (autogroup) against the worker's: the group's nice is what weighs there, so it is set first. Where
+    the kernel schedules by thread instead (autogroup off, or cgroups), every thread's nice is raised
+    too; Chromium gives some threads it starts later a normal priority of its own, which the next call
+    (each new page) lowers again."""
+    browsers, processes = _browser_processes()
+    for pid in browsers:
+        with contextlib.suppress(OSError):  # no autogroup in this kernel, or the browser ended
+            with open(f"/proc/{pid}/autogroup", "w") as f:
+                f.write(str(nice))
+    for pid in processes:
+        try:
+            tids = os.listdir(f"/proc/{pid}/task")
+        except OSError:
+            continue
+        for tid in map(int, tids):
+            with contextlib.suppress(OSError):  # the thread ended meanwhile
+                if os.getpriority(os.PRIO_PROCESS, tid) < nice:
+                    os.setpriority(os.PRIO_PROCESS, tid, nice)
+
+
 def install_hint(path: Path) -> str:
     return f"Chromium is not installed at {path}: apt-get install -y chromium (or set OPTONAV_CHROMIUM_PATH)"
 
@@ -121,7 +187,9 @@ class PdfRenderer:
         max_queue: int = 4,
         deadline_s: float = 30.0,
         big_html_chars: int = BIG_HTML_CHARS,
+        nice: int = 0,
     ):
+        self.nice = nice
         self.chromium_path = chromium_path
         self.plotly_js = plotly_js
         self.max_pages = max_pages
@@ -295,6 +363,7 @@ class PdfRenderer:
             self._browser = await self._pw.chromium.launch(
                 executable_path=str(self.chromium_path), args=CHROMIUM_ARGS, headless=True
             )
+            self._lower_priority()
         except Exception as exc:
             # Playwright's message holds the whole command line and the browser's log: for the log only
             log.error("Chromium at %s did not start: %s", self.chromium_path, exc)
@@ -324,7 +393,12 @@ class PdfRenderer:
         except Exception:
             await self._discard(page)
             raise
+        self._lower_priority()  # the page's renderer process, should it not have inherited it
         return page
+
+    def _lower_priority(self) -> None:
+        if self.nice > 0:
+            lower_browser_priority(self.nice)
 
     async def _print(self, browser, html: str, paper: Paper, title: str) -> bytes:
         page = await self._page(browser)

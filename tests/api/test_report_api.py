@@ -8,6 +8,7 @@ Each report takes about a second, so the module renders few: one A4 report read 
 Letter report, one after killing the browser and eight concurrent ones.
 """
 
+import contextlib
 import io
 import os
 import re
@@ -272,6 +273,53 @@ def test_a_killed_browser_is_replaced_and_the_next_report_succeeds(client, repor
     assert "β = 3°" in _text(reader)
     (new_pid,) = _renderer_browser_pids()
     assert new_pid != pid
+
+
+def _subtree(pid: int) -> list[int]:
+    pids = [int(e.name) for e in Path("/proc").iterdir() if e.name.isdigit()]
+    found, stack = [], [pid]
+    while stack:
+        p = stack.pop()
+        found.append(p)
+        stack += [q for q in pids if _safe_parent(q) == p]
+    return found
+
+
+def _safe_parent(pid: int) -> int | None:
+    try:
+        return _parent(pid)
+    except OSError:
+        return None
+
+
+def _thread_nices(pids: list[int]) -> list[int]:
+    nices = []
+    for pid in pids:
+        try:
+            tids = os.listdir(f"/proc/{pid}/task")
+        except OSError:
+            continue
+        for tid in tids:
+            with contextlib.suppress(OSError):
+                nices.append(os.getpriority(os.PRIO_PROCESS, int(tid)))
+    return nices
+
+
+def test_the_report_browser_runs_below_the_workers_priority(client, report):
+    # the browser's scheduling group (its session, where the kernel groups by session) and its
+    # threads at the settings' nice value, the worker at its own: the event loop keeps the cores first
+    nice = get_settings().pdf_nice
+    assert nice > 0
+    (pid,) = _renderer_browser_pids()
+    autogroup = Path(f"/proc/{pid}/autogroup")
+    if autogroup.exists():
+        assert autogroup.read_text().split()[-1] == str(nice)
+    tree = _subtree(pid)
+    assert len(tree) >= 3  # the browser, its zygote and at least one page's renderer
+    nices = _thread_nices(tree)
+    # Chromium gives a few threads it starts later its own normal priority; the others keep the value
+    assert sum(n >= nice for n in nices) >= 0.9 * len(nices)
+    assert os.getpriority(os.PRIO_PROCESS, 0) < nice
 
 
 def test_eight_concurrent_reports_all_succeed_and_never_mix(client, analysis):
