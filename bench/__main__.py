@@ -61,10 +61,10 @@ ANALYSES = [
 ]
 
 PAGES = [
-    # (page, input selector, values it cycles through)
-    ("/horizon", "#f-sea_state", ["2", "3", "4", "5"]),
-    ("/bearing", "#f-heading_deg", ["2", "-3", "5", "-6"]),
-    ("/celestial", "#f-altitude_deg", ["30", "35", "40", "45"]),
+    # (page, input selector, values it cycles through, targets: plots in view, every plot)
+    ("/horizon", "#f-sea_state", ["2", "3", "4", "5"], ("≤ 200 ms", "≤ 400 ms")),
+    ("/bearing", "#f-heading_deg", ["2", "-3", "5", "-6"], ("≤ 300 ms", "-")),
+    ("/celestial", "#f-altitude_deg", ["30", "35", "40", "45"], ("≤ 300 ms", "-")),
 ]
 
 
@@ -188,10 +188,10 @@ def http_rows(client: httpx.Client) -> list[Row]:
 
 def browser_rows(url: str) -> list[Row]:
     rows: list[Row] = []
-    for path, selector, values in PAGES:
+    for path, selector, values, (in_view_target, every_target) in PAGES:
         in_view, every = median_update_ms(url, path, selector, values)
-        rows.append((f"{path}: input change → plots in view redrawn (Chromium)", _ms(in_view), "-", "≤ 300 ms"))
-        rows.append((f"{path}: input change → every plot redrawn (Chromium)", _ms(every), "-", "-"))
+        rows.append((f"{path}: input change → plots in view redrawn (Chromium)", _ms(in_view), "-", in_view_target))
+        rows.append((f"{path}: input change → every plot redrawn (Chromium)", _ms(every), "-", every_target))
     return rows
 
 

@@ -1,9 +1,11 @@
 """A uvicorn of the app on a free loopback port, for benchmarks and the load test."""
 
 import contextlib
+import os
 import socket
 import subprocess
 import sys
+import tempfile
 import time
 
 import httpx
@@ -19,6 +21,10 @@ def free_port() -> int:
 
 @contextlib.contextmanager
 def running_server(workers: int = 1):
+    """The server on a data folder of its own, emptied at the end: the lab's results are kept in the
+    shared job database, so a server on the default folder would answer a bench's "new" lab plans from
+    an earlier run's results."""
+    data_dir = tempfile.TemporaryDirectory(prefix="optonav-bench-")
     port = free_port()
     cmd = [
         sys.executable,
@@ -35,7 +41,7 @@ def running_server(workers: int = 1):
     ]
     if workers > 1:
         cmd += ["--workers", str(workers)]
-    proc = subprocess.Popen(cmd, cwd=ROOT)
+    proc = subprocess.Popen(cmd, cwd=ROOT, env={**os.environ, "OPTONAV_DATA_DIR": data_dir.name})
     url = f"http://127.0.0.1:{port}"
     try:
         deadline = time.monotonic() + 30
@@ -55,3 +61,4 @@ def running_server(workers: int = 1):
             proc.wait(timeout=10)
         except subprocess.TimeoutExpired:
             proc.kill()
+        data_dir.cleanup()
