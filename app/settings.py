@@ -71,11 +71,10 @@ class Settings(BaseSettings):
     pdf_nice: Annotated[int, Field(ge=0, le=19)] = 5
     """Nice value of the report browser (0: the worker's own). Chromium drawing a report is the heaviest
     work of a worker, and at the worker's priority it took the cores from the event loops. ``make
-    abuse``'s storm (40 reports, 3 imports, 128 connections), alternated on this 2-core machine while
-    other work kept it at load 7-12: /healthz p99 174 and 241 ms at nice 0, 33 and 31 ms at nice 5, 16
-    and 75 ms at nice 10. The cost: while the cores are wanted elsewhere, reports wait for them (a small
-    report right after the storm, 0.19 s at nice 0, took 6.4-6.5 s at nice 5 there); on an idle machine
-    a report runs at full speed."""
+    abuse``'s storm (40 reports, 3 imports, 128 connections), alternated on this 2-core machine: /healthz
+    p99 106 and 37 ms at nice 0, 31 and 37 ms at nice 5, 20 ms at nice 10 (load 1.3-4.3); while other
+    work kept it at load 7-12, 174 and 241 ms at nice 0, 31 and 33 ms at nice 5. The cost: while the
+    cores are wanted elsewhere, a report waits for them; on an idle machine it runs at full speed."""
 
     @field_validator("trusted_hosts", mode="before")
     @classmethod

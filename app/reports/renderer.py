@@ -385,6 +385,9 @@ class PdfRenderer:
             page = self._idle.pop()
             if not page.is_closed() and page.context.browser is browser:
                 return page
+        return await self._new_page(browser)
+
+    async def _new_page(self, browser):
         page = await browser.new_page()
         try:
             await page.emulate_media(media="print")
@@ -395,6 +398,27 @@ class PdfRenderer:
             raise
         self._lower_priority()  # the page's renderer process, should it not have inherited it
         return page
+
+    def _replace_later(self, browser) -> None:
+        """Load a warm page in the background for one discarded (its report cancelled or failed), so
+        that the next report does not wait for a page to load the shell (plotly.js: 1.8 s after the
+        abandoned reports of ``make abuse``'s storm, with the browser at nice 5; 0.14 s with a warm page)."""
+        if self._closing or not browser.is_connected() or len(self._idle) >= self.max_pages:
+            return
+        task = asyncio.get_running_loop().create_task(self._spare(browser))
+        self._tasks.add(task)
+        task.add_done_callback(self._tasks.discard)
+
+    async def _spare(self, browser) -> None:
+        try:
+            page = await self._new_page(browser)
+        except Exception as exc:  # the browser went meanwhile: the next report launches one
+            log.debug("spare report page: %s", exc)
+            return
+        if len(self._idle) < self.max_pages and not self._closing:
+            self._idle.append(page)
+        else:
+            await self._discard(page)
 
     def _lower_priority(self) -> None:
         if self.nice > 0:
@@ -416,6 +440,7 @@ class PdfRenderer:
             await page.evaluate("() => window.optonavReport.clear()")
         except BaseException:
             await self._discard(page)
+            self._replace_later(browser)
             raise
         self._idle.append(page)
         return pdf

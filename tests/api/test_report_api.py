@@ -322,6 +322,41 @@ def test_the_report_browser_runs_below_the_workers_priority(client, report):
     assert os.getpriority(os.PRIO_PROCESS, 0) < nice
 
 
+def test_a_page_discarded_with_its_report_is_replaced_by_a_warm_one():
+    # a report cancelled or failed mid-print closes its page; a warm one is loaded in the background, so
+    # the next report does not wait for a page to load the report shell
+    import asyncio
+
+    from app.reports.pdf import new_renderer
+
+    renderer = new_renderer(get_settings())
+
+    async def on_renderer_loop():
+        (page,) = renderer._idle
+        browser = page.context.browser
+        renderer._idle.clear()
+        await renderer._discard(page)  # as _print does when its report is cancelled
+        renderer._replace_later(browser)
+        spares = [t for t in renderer._tasks if not t.done()]
+        await asyncio.gather(*spares)
+        return len(spares), renderer._idle[:], page
+
+    async def scenario():
+        first = await renderer.pdf("<p>first</p>", "a4", "first")
+        spares, idle, discarded = await asyncio.wrap_future(
+            asyncio.run_coroutine_threadsafe(on_renderer_loop(), renderer._own_loop())
+        )
+        second = await renderer.pdf("<p>second</p>", "a4", "second")
+        after = renderer._idle[:]
+        await renderer.close()
+        return first, spares, idle, discarded, second, after
+
+    first, spares, idle, discarded, second, after = asyncio.run(scenario())
+    assert first.startswith(b"%PDF-") and second.startswith(b"%PDF-")
+    assert spares == 1 and len(idle) == 1 and idle[0] is not discarded and discarded.is_closed()
+    assert after == idle  # the next report printed on the spare, which went back to the idle pages
+
+
 def test_eight_concurrent_reports_all_succeed_and_never_mix(client, analysis):
     betas = [1.0, 2.0, 4.0, 6.0, 8.0, 10.0, 12.0, 14.0]
     expected = {
