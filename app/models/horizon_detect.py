@@ -328,6 +328,9 @@ def curve_fit(
         for _ in range(iterations):
             residuals = rows - model(params)
             jac = np.column_stack([(model(params + d) - model(params - d)) / (2.0 * step) for d in np.eye(2) * step])
+            if not (np.all(np.isfinite(residuals)) and np.all(np.isfinite(jac))):
+                # a step took the horizon off some columns' rays (past the tangent cone)
+                raise ValueError("the horizon of a step misses some columns")
             delta, *_ = np.linalg.lstsq(jac, residuals, rcond=None)
             params = params + delta
             if np.max(np.abs(delta)) < 1e-13:
