@@ -8,6 +8,7 @@ import yaml
 from pydantic import ValidationError
 
 from app.schemas.camera import CameraSpec
+from app.schemas.common import FROM_TEXT
 
 
 class CatalogError(RuntimeError):
@@ -44,7 +45,7 @@ class CameraCatalog(Mapping[str, CameraSpec]):
             raise CatalogError(f"no camera files (*.yaml, *.json) in {directory}")
         for path in files:
             try:
-                spec = CameraSpec.model_validate(_read(path))
+                spec = CameraSpec.model_validate(_read(path), context=FROM_TEXT)
             except (OSError, ValueError, yaml.YAMLError) as exc:
                 if isinstance(exc, ValidationError):
                     problems = "; ".join(

@@ -29,6 +29,7 @@ from starlette.formparsers import FormParser, MultiPartException, MultiPartParse
 
 from app.errors import InputError
 from app.schemas.camera_import import MAX_IMPORT_BYTES, ImportOptions, ImportResult, ImportTextRequest
+from app.schemas.common import FROM_TEXT
 from app.services.cameras.import_safety import MAX_DEPTH, PARSE_SECONDS, Deadline
 from app.services.cameras.importer import CameraImportError, import_cameras
 from app.services.child import ChildTimeout, run_limited
@@ -86,7 +87,7 @@ async def _once(body: bytes) -> AsyncIterator[bytes]:
 def _options(values: Mapping[str, str]) -> ImportOptions:
     data = {k: v for k, v in values.items() if k in _OPTION_FIELDS and isinstance(v, str) and v.strip() != ""}
     try:
-        return ImportOptions.model_validate(data)
+        return ImportOptions.model_validate(data, context=FROM_TEXT)
     except ValidationError as exc:
         e = exc.errors()[0]
         raise BodyProblem(tuple(e["loc"]), e["msg"], e["type"]) from exc

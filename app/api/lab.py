@@ -17,7 +17,7 @@ from app.api import ResultResponse
 from app.api.analyses import IncludeQuery
 from app.deps import Catalog
 from app.errors import InputError
-from app.schemas.common import ErrorResponse
+from app.schemas.common import FROM_TEXT, ErrorResponse
 from app.schemas.lab import MAX_PHOTO_BYTES, JobStatus, LabRequest, PhotoRequest, PhotoResult
 from app.schemas.plots import without_plots
 from app.services import lab
@@ -115,7 +115,7 @@ def _photo_request(camera: str, **fields: str | None) -> PhotoRequest:
     try:
         # a custom camera travels as JSON text in its form field
         data["camera"] = json.loads(text) if text.startswith("{") else text
-        return PhotoRequest.model_validate(data)
+        return PhotoRequest.model_validate(data, context=FROM_TEXT)
     except json.JSONDecodeError as exc:
         raise RequestValidationError(
             [{"loc": ("body", "camera"), "msg": f"a camera id or a JSON object: {exc}", "type": "json_invalid"}]

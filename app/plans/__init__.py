@@ -21,7 +21,7 @@ from pydantic import BaseModel, ValidationError
 from app.errors import InputError
 from app.forms import Field, scaled_fields
 from app.plans.messages import human, required, unit_of
-from app.schemas.common import CustomCamera
+from app.schemas.common import FROM_TEXT, CustomCamera
 
 CUSTOM = "custom"
 CUSTOM_PREFIX = "custom_"
@@ -182,7 +182,7 @@ def parse_plan(model: type[BaseModel], params: Mapping[str, str]) -> FormResult:
             k.removeprefix(CUSTOM_PREFIX): decimal_point(v) for k, v in values.items() if k.startswith(CUSTOM_PREFIX) and v != ""
         }
     try:
-        plan = model.model_validate(data)
+        plan = model.model_validate(data, context=FROM_TEXT)
     except ValidationError as exc:
         return FormResult(plan=None, values=values, errors={**collect_errors(exc, is_custom, model), **errors}, model=model)
     if errors:

@@ -25,7 +25,7 @@ from pydantic import ValidationError
 from app.errors import InputError
 from app.plans import FORM_LEVEL, cross_field, decimal_point, number_text, plan_values
 from app.plans.messages import human, unit_of
-from app.schemas.common import CustomCamera
+from app.schemas.common import FROM_TEXT, CustomCamera
 from app.schemas.compare import MAX_CAMERAS, CompareEntry, CompareRequest
 
 LIST_FIELDS = ("wave_heights_m", "betas_deg")
@@ -68,7 +68,7 @@ def parse_custom(token: str, focal_length_mm: str = "") -> CustomCamera:
     if focal_length_mm:
         data["focal_length_mm"] = focal_length_mm
     try:
-        return CustomCamera.model_validate(data)
+        return CustomCamera.model_validate(data, context=FROM_TEXT)
     except ValidationError as exc:
         raise TokenError(
             "; ".join(f"{_KEY_OF.get(str(e['loc'][0]), e['loc'][0]) if e['loc'] else 'camera'}: {e['msg']}" for e in exc.errors())
@@ -185,7 +185,7 @@ def parse_compare(params: Mapping) -> CompareForm:
     if form.errors:
         return form
     try:
-        form.plan = CompareRequest.model_validate(data)
+        form.plan = CompareRequest.model_validate(data, context=FROM_TEXT)
     except ValidationError as exc:
         for e in exc.errors():
             key = _error_key(tuple(e["loc"]), form.row_of)

@@ -20,7 +20,7 @@ from app.deps import plotly_js_path
 from app.plans import PlanForm
 from app.reports.renderer import Paper, PdfRenderer, RendererUnavailable, install_hint
 from app.reports.report import footer_title, report_html
-from app.schemas.common import ErrorResponse
+from app.schemas.common import FROM_TEXT, ErrorResponse
 from app.schemas.report import TitleBlock
 from app.settings import Settings, get_settings
 
@@ -36,7 +36,7 @@ def title_block_of(request: Request) -> TitleBlock:
         params = dict(request.query_params)
         if "appendix" in params:  # the page's checkboxes send one key per appendix
             params["appendix"] = request.query_params.getlist("appendix")
-        return TitleBlock.model_validate(params)
+        return TitleBlock.model_validate(params, context=FROM_TEXT)
     except ValidationError as exc:
         raise RequestValidationError([{**e, "loc": ("query", *e["loc"])} for e in exc.errors(include_url=False)]) from exc
 

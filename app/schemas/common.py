@@ -5,10 +5,11 @@ Every request model forbids unknown fields and refuses NaN, infinities and magni
 null further down.
 """
 
+import enum
 import re
 import sys
 from dataclasses import dataclass
-from typing import Annotated, Literal, get_args
+from typing import Annotated, Literal, get_args, get_origin
 
 from pydantic import BaseModel, ConfigDict, Field, GetJsonSchemaHandler, ValidationInfo, field_validator
 
@@ -21,11 +22,25 @@ def _admits_bool(annotation) -> bool:
     return annotation is bool or any(_admits_bool(a) for a in get_args(annotation))
 
 
+def _admits_str(annotation) -> bool:
+    if annotation is str or (isinstance(annotation, type) and issubclass(annotation, (str, enum.Enum, BaseModel))):
+        return True
+    if get_origin(annotation) is Literal:
+        return any(isinstance(a, str) for a in get_args(annotation))
+    return any(_admits_str(a) for a in get_args(annotation) if not isinstance(a, (int, float, str)))
+
+
+FROM_TEXT = {"from_text": True}
+"""Validation context of a request read from text (a query string, form fields, a camera file): its
+numbers arrive as strings, which a JSON body must not send (``model_validate(data, context=FROM_TEXT)``)."""
+
+
 class ApiModel(BaseModel):
     """Base of all request models: strict about extra fields, non-finite numbers and booleans.
 
-    Pydantic's lax mode reads JSON true/false as 1/0 for a number; here a boolean is refused
-    wherever the field does not take one.
+    Pydantic's lax mode reads JSON true/false as 1/0 for a number, and "4" as 4; here a boolean is
+    refused wherever the field does not take one, and so is a string for a number unless the request
+    was read from text (:data:`FROM_TEXT`), as the OpenAPI schema says.
     """
 
     model_config = ConfigDict(extra="forbid", allow_inf_nan=False)
@@ -34,8 +49,11 @@ class ApiModel(BaseModel):
     @classmethod
     def _no_boolean_numbers(cls, value, info: ValidationInfo):
         items = value if isinstance(value, (list, tuple)) else (value,)
-        if any(isinstance(v, bool) for v in items) and not _admits_bool(cls.model_fields[info.field_name].annotation):
+        annotation = cls.model_fields[info.field_name].annotation
+        if any(isinstance(v, bool) for v in items) and not _admits_bool(annotation):
             raise ValueError("a number or text is required here, not true or false")
+        if not (info.context or {}).get("from_text") and any(isinstance(v, str) for v in items) and not _admits_str(annotation):
+            raise ValueError("a number is required here, not text (a JSON number, without quotes)")
         return value
 
     @field_validator("*", mode="after")

@@ -18,7 +18,7 @@ from app.plans import CUSTOM, CUSTOM_PREFIX
 from app.plans.compare import custom_token
 from app.schemas.camera_export import EXPORT_FILES, EXPORT_LABELS, ExportFormat
 from app.schemas.camera_import import FORMAT_LABELS, MAX_IMPORT_BYTES, ImportResult
-from app.schemas.common import CustomCamera
+from app.schemas.common import FROM_TEXT, CustomCamera
 from app.services.cameras import camera_out
 from app.services.cameras.export import export_camera, export_filename
 from app.templating import NAV, templates
@@ -106,7 +106,7 @@ def cameras_export(request: Request, format: ExportFormat = "qgroundcontrol") ->
     """An imported camera, carried in the URL as its ``custom_`` fields, downloaded as a file."""
     fields = {k.removeprefix(CUSTOM_PREFIX): v for k, v in request.query_params.items() if k.startswith(CUSTOM_PREFIX)}
     try:
-        camera = CustomCamera.model_validate(fields)
+        camera = CustomCamera.model_validate(fields, context=FROM_TEXT)
     except ValidationError as exc:
         e = exc.errors()[0]
         raise InputError(tuple(CUSTOM_PREFIX + str(p) for p in e["loc"]), e["msg"], e["type"]) from exc

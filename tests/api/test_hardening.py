@@ -568,3 +568,31 @@ def test_docs_renders_the_operations_in_chromium(live_server, page):
     assert "/api/v1/horizon/analysis" in [p.replace("\u200b", "") for p in paths]
     assert len(paths) >= 10
     assert page.problems == []
+
+
+def test_a_json_body_with_a_number_in_quotes_is_a_422_naming_the_field(client):
+    # the OpenAPI schema says number; pydantic's lax mode would read "4" as 4
+    body = {"camera": "dji-fc220", "height_m": 50, "focal_length_mm": "5"}
+    r = client.post("/api/v1/horizon/operating-point", json=body)
+    assert r.status_code == 422
+    assert "focal_length_mm" in r.text and "not text" in r.text
+    nested = {
+        "camera": {
+            "sensor_width_mm": "6.17",
+            "sensor_height_mm": 4.55,
+            "image_width_px": 4000,
+            "image_height_px": 3000,
+            "focal_length_mm": 4.5,
+        },
+        "beta_deg": 5,
+    }
+    r = client.post("/api/v1/horizon/analysis", json=nested)
+    assert r.status_code == 422 and "sensor_width_mm" in r.text
+    assert client.post("/api/v1/horizon/operating-point", json={**body, "focal_length_mm": 5}).status_code == 200
+
+
+def test_a_query_string_sends_its_numbers_as_text_and_is_read(client):
+    # a page's form and its JSON twin read the same plan from text
+    r = client.get("/horizon.json?camera=dji-fc220&beta_deg=5&height_m=50")
+    posted = client.post("/api/v1/horizon/analysis", json={"camera": "dji-fc220", "beta_deg": 5, "height_m": 50})
+    assert r.status_code == 200 and r.json() == posted.json()

@@ -15,7 +15,7 @@ from app.schemas.camera_import import (
     PlanSurvey,
     SkippedCamera,
 )
-from app.schemas.common import CustomCamera
+from app.schemas.common import FROM_TEXT, CustomCamera
 from app.services.cameras.import_safety import (
     CameraImportError,
 )
@@ -71,7 +71,7 @@ def plain_keys(d: dict) -> dict:
 
 def custom_camera(data: dict, source: str) -> CustomCamera:
     try:
-        return CustomCamera.model_validate(data)
+        return CustomCamera.model_validate(data, context=FROM_TEXT)
     except ValidationError as exc:
         problems = "; ".join(f"{'.'.join(map(str, e['loc'])) or 'camera'}: {e['msg']}" for e in exc.errors())
         raise CameraImportError(f"{source}: outside what the planner accepts ({problems})") from exc
