@@ -351,7 +351,8 @@ def test_a_page_discarded_with_its_report_is_replaced_by_a_warm_one():
         await renderer.close()
         return first, spares, idle, discarded, second, after
 
-    first, spares, idle, discarded, second, after = asyncio.run(scenario())
+    with ThreadPoolExecutor(max_workers=1) as pool:  # Playwright's sync API may keep a loop running in this thread
+        first, spares, idle, discarded, second, after = pool.submit(asyncio.run, scenario()).result()
     assert first.startswith(b"%PDF-") and second.startswith(b"%PDF-")
     assert spares == 1 and len(idle) == 1 and idle[0] is not discarded and discarded.is_closed()
     assert after == idle  # the next report printed on the spare, which went back to the idle pages

@@ -62,16 +62,23 @@ def answer(value: int) -> int:
     return value * 2
 
 
+def _children() -> set[int]:
+    # the processes this one started and that still run (the lab's pool, kept warm between jobs, among them)
+    return {p.pid for p in multiprocessing.active_children()}
+
+
 def test_work_past_its_processor_time_is_ended_by_the_kernel_and_the_child_is_gone():
+    before = _children()
     with pytest.raises(PhotoTimeout, match="processor time"):
         run_limited(spin, cpu_s=1, wall_s=120.0)
-    assert multiprocessing.active_children() == []
+    assert _children() <= before
 
 
 def test_work_past_its_wall_clock_time_is_killed():
+    before = _children()
     with pytest.raises(PhotoTimeout, match="longer than"):
         run_limited(spin, cpu_s=60, wall_s=0.5)
-    assert multiprocessing.active_children() == []
+    assert _children() <= before
 
 
 def test_work_within_its_limits_answers():
