@@ -187,6 +187,15 @@ texture cue's line or below it by more than the texture's own reach (:data:`app.
 median over the inliers: the two cues must describe the same boundary. [px]"""
 
 
+MAX_CUE_TILT_DEG = 0.4
+"""Largest angle between the refined sky-sea boundary and the texture cue's line: the two cues
+must describe the same boundary along its whole length, not only at its middle. Measured on the
+shared shore photos with glitter up to the horizon, at their own size, 1920 x 1080 and 12 MP:
+0.10 to 0.25 deg where the line is within 3 px of the annotated horizon (v22, v23), 0.55 to 1.0
+deg where the sky's edge was followed into haze over part of the width (v25 to v27 at the larger
+sizes, 3 to 9 px off); a choice between those, not a calibrated bound. [deg]"""
+
+
 def _to_frame(b: float, a: float, factor: float) -> tuple[float, float]:
     """(slope, intercept) on the frame of a search copy's line row = a + b col, ``factor`` times smaller:
     the copy's pixel centre x is the frame's (x + 1/2) f - 1/2. [-, px]"""
@@ -262,6 +271,12 @@ def _texture_on_frame(image, seed_line, factor, threshold, scale, lines_tried, s
             "the two cues do not describe one horizon (glitter or haze over it?)"
         )
     b, a = np.polyfit(c_in, r_in, 1)
+    tilt = abs(np.degrees(np.arctan(b) - np.arctan(slope)))
+    if tilt > MAX_CUE_TILT_DEG:
+        raise ValueError(
+            f"the sky's lower edge tilts {tilt:.1f} deg from the texture's rise under a smooth sky: "
+            "the two cues do not describe one horizon (glitter or haze over part of it?)"
+        )
     c_in, r_in, _ = refine_boundary(cand, w, (b, a), threshold)
     line_rows = _sky_over_line(image, c_in, r_in, scale)
     water, sky_noise = water_contrast(image, line_rows, scale)
@@ -333,8 +348,10 @@ def water_contrast(image: np.ndarray, line_rows: np.ndarray, scale: float = 1.0)
 
 MAX_NOT_SKY_ABOVE = 0.15
 """Largest share of a boundary's inlier columns that may have something other than the sky just
-above it (:func:`not_sky_above`). On the shared shore photos at most 0.03 where the line is the
-horizon, 0.33 where it is the lower edge of a bright band of glitter. [-]"""
+above it (:func:`not_sky_above`). On the shared shore photos, along the annotated horizon: 0 to
+0.01 on the clean frames, 0 to 0.11 on those with glitter up to the horizon (0.31 on v21, whose
+source has a red line drawn across the horizon); 10 px below it, 0.84 to 1 on the clean frames
+and 0.22 to 0.75 on the glitter ones. [-]"""
 
 
 SKY_CHANGE = 0.5
@@ -344,24 +361,41 @@ of the sky-sea contrast: something other than sky lies there. [-]"""
 
 def not_sky_above(image: np.ndarray, line_rows: np.ndarray, scale: float = 1.0) -> np.ndarray:
     """(W,) True where the colour 4 to 12 px above the line differs from the sky's, H/24 to H/12
-    above it, by more than :data:`SKY_CHANGE` times the difference of that sky and the sea 4 to
-    12 px below: the line then runs under a band of glitter, haze or land, not under the sky.
+    above it, by more than :data:`SKY_CHANGE` times the sky-sea contrast 4 to 12 px below: the
+    line then runs under a band of glitter, haze or land, not under the sky.
 
     Each row is averaged over 9 columns first, so glitter's single bright pixels do not count.
+    The contrast is the larger of the distance between the sky's and the sea's mean colours and
+    the sea's pixels' mean distance from the sky's colour (:func:`_sea_spread`): where glints
+    brighter than the sky lie on water darker than it, the two means can be close although every
+    pixel below differs from the sky, and the first alone made the gate refuse a faint haze over
+    the sky as if it were a band of sea (v23 of the shared photos: 19 % of the columns; 0 % so).
     """
     h, w = image.shape[:2]
     cols = np.arange(w)
     pix = image.reshape(h, w, -1)
 
-    def band(first_px, last_px):
+    def band(first_px, last_px, averaged=True):
         # at most 16 rows, evenly spread: the sky's mean colour over H/24 rows of a 12 MP frame
         # needs no more, and gathering them all would cost more than the rest of the refinement
         offsets = np.unique(np.rint(np.linspace(first_px, last_px - 1, min(16, last_px - first_px))).astype(int))
         idx = np.clip(np.rint(line_rows[None, :] - offsets[:, None]).astype(int), 0, h - 1)
-        rows = cv2.blur(pix[idx, cols[None, :]].astype(np.float32), (9, 1), borderType=cv2.BORDER_REPLICATE)
-        return rows.reshape(len(offsets), w, -1).mean(axis=0)
+        rows = pix[idx, cols[None, :]].astype(np.float32)
+        if averaged:
+            rows = cv2.blur(rows, (9, 1), borderType=cv2.BORDER_REPLICATE)
+        return rows.reshape(len(offsets), w, -1)
 
-    near, sea = band(round(4 * scale), round(13 * scale)), band(round(-12 * scale), round(-3 * scale))
-    sky = band(max(14, h // 24), max(30, h // 12))
-    contrast = np.maximum(np.linalg.norm(sky - sea, axis=1), 1.0)
+    near = band(round(4 * scale), round(13 * scale)).mean(axis=0)
+    sea_pixels = band(round(-12 * scale), round(-3 * scale), averaged=False)
+    sky = band(max(14, h // 24), max(30, h // 12)).mean(axis=0)
+    sea = cv2.blur(sea_pixels, (9, 1), borderType=cv2.BORDER_REPLICATE).reshape(sea_pixels.shape).mean(axis=0)
+    contrast = np.maximum(np.maximum(np.linalg.norm(sky - sea, axis=1), _sea_spread(sea_pixels, sky)), 1.0)
     return np.linalg.norm(near - sky, axis=1) > SKY_CHANGE * contrast
+
+
+def _sea_spread(sea_pixels: np.ndarray, sky: np.ndarray) -> np.ndarray:
+    """(W,) the sea band's pixels' mean colour distance from the sky's colour, averaged over 9
+    columns: the contrast a pixel below shows, which glitter's bright and dark pixels do not cancel."""
+    w = sky.shape[0]
+    spread = np.linalg.norm(sea_pixels - sky[None], axis=2).mean(axis=0)
+    return cv2.blur(spread.reshape(1, w), (9, 1), borderType=cv2.BORDER_REPLICATE)[0]

@@ -18,7 +18,7 @@ from app.models.horizon_detect import HorizonNotFound, detect, undistort_points
 from app.models.horizon_image import CameraGeometry, distort, horizon_dip
 from app.models.horizon_quality import line_parameter_covariance, residual_model
 from app.models.horizon_render import Scene, render_horizon
-from app.models.horizon_sea_sky import water_contrast
+from app.models.horizon_sea_sky import not_sky_above, water_contrast
 from app.models.horizon_texture import first_departure_rows
 from app.services.lab.photo import PhotoRefused, measure_photo
 from bench import photos as bench_photos
@@ -62,10 +62,22 @@ def test_each_shared_photo_is_found_on_its_annotated_horizon_or_refused_with_a_r
 @needs_photos
 def test_most_shared_photos_are_found_within_their_tolerance():
     within = sum(1 for e in ANNOTATIONS["photos"] if _found_within(e))
-    # measured (make bench-photos): 24 of 31 within 3 px (v22, glitter up to the horizon, 1.4 px
-    # from its re-read annotation), 7 refused (glitter under haze, and a line drawn over the
-    # source image); the goal is 90 % within 3 px
-    assert within >= 24
+    # measured (make bench-photos): 25 of 31 within 3 px (v22 and v23, glitter up to the horizon,
+    # 1.4 and 2.3 px from their re-read annotations), 6 refused (glitter under haze, and a line
+    # drawn over the source image); the goal is 90 % within 3 px
+    assert within >= 25
+
+
+@needs_photos
+@pytest.mark.parametrize("size", bench_photos.SIZES, ids=lambda s: f"{s[0]}x{s[1]}")
+def test_resampled_to_the_target_sizes_each_shared_photo_is_found_within_its_tolerance_or_refused(size):
+    # as make bench-photos resamples them (JPEG quality 92), the annotations scaled: at 1920 x 1080
+    # the sky's edge in v26 was followed into the haze over its left third, 1 deg from the
+    # texture's rise, and answered 3 to 9 px off the horizon until the two cues had to agree in tilt
+    _, _, verdicts = bench_photos.time_size(ANNOTATIONS, *size, repeat=1)
+    answered = {e["file"]: v for e, v in zip(ANNOTATIONS["photos"], verdicts) if v not in ("found", "refused")}
+    assert not answered
+    assert verdicts.count("found") >= 23
 
 
 def _found_within(entry) -> bool:
@@ -212,6 +224,29 @@ def test_the_sky_stops_at_a_band_of_dark_far_sea_above_the_first_glints():
     rows_px = first_departure_rows(image, seed, np.maximum(water, 3.0))
     # the boundary between the last sky row and the first row of sea
     assert np.nanmax(np.abs(rows_px - 39.5)) < 0.25
+
+
+def test_glitter_whose_mean_is_the_skys_colour_still_counts_as_contrast_below_the_horizon():
+    # a sky brightening slightly towards the horizon over glints (40 % at 250) on dark water whose
+    # mean is the sky's: the means alone gave no contrast, and the sky's own gradient read as
+    # "not the sky just above"; every pixel below differs from the sky, and the gate says so
+    rng = np.random.default_rng(0)
+    rows = np.arange(120)[:, None]
+    image = np.broadcast_to(146.0 + 0.1 * rows, (120, 300)) + rng.normal(0.0, 1.0, (120, 300))
+    image[60:] = np.where(rng.random((60, 300)) < 0.4, 250.0, 83.0)
+    image = np.clip(image, 0, 255).astype(np.uint8)
+    assert not np.any(not_sky_above(image, np.full(300, 59.5)))
+
+
+def test_a_line_under_a_bright_band_of_glitter_is_not_under_the_sky():
+    # glints (40 % at 250 on water at 150) on rows 66 to 79 over a darker sea at 100: the lower
+    # edge of the glitter band, at row 79.5, has glitter, not sky, just above it
+    rng = np.random.default_rng(1)
+    image = np.full((140, 300), 150.0) + rng.normal(0.0, 1.0, (140, 300))
+    image[66:80] = np.where(rng.random((14, 300)) < 0.4, 250.0, 150.0)
+    image[80:] = 100.0 + rng.normal(0.0, 1.0, (60, 300))
+    image = np.clip(image, 0, 255).astype(np.uint8)
+    assert np.mean(not_sky_above(image, np.full(300, 79.5))) > 0.9
 
 
 def test_a_hazy_low_contrast_horizon_is_found_or_refused_never_wrong():
