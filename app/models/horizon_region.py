@@ -174,11 +174,13 @@ def region_lines(image: np.ndarray, max_slope_deg: float = MAX_SLOPE_DEG, per_cr
     if not np.any(keep):
         raise ValueError("image too small for the region model")
 
+    # the product column (of the upper triangle's) that holds each entry of the symmetric nf x nf matrix
+    symmetric = np.empty((nf, nf), np.intp)
+    symmetric[iu[0], iu[1]] = symmetric[iu[1], iu[0]] = np.arange(iu[0].size)
+
     def covariance(sums, n):
         mean = sums[:, 1 : 1 + nf] / n[:, None]
-        second = np.zeros((sums.shape[0], nf, nf))
-        second[:, iu[0], iu[1]] = sums[:, 1 + nf :] / n[:, None]
-        second[:, iu[1], iu[0]] = second[:, iu[0], iu[1]]
+        second = (sums[:, 1 + nf :] / n[:, None])[:, symmetric]
         return second - mean[:, :, None] * mean[:, None, :] + 1e-3 * np.eye(nf)
 
     above, below, n_a, n_b = above[keep], below[keep], n_a[keep], n_b[keep]
