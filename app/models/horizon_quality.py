@@ -38,6 +38,19 @@ overlap by more than a fifth, as in glitter or thick haze. [-]"""
 INLIER_PX = 2.0
 """Distance from the line within which an edge point counts as on it. [px]"""
 
+GLITTER_ROLL_DEG = 0.17
+"""Systematic roll error of a line that is the sky's lower edge over glitter up to the horizon
+(:attr:`app.models.horizon_sea_sky.SeaSkyBoundary.glitter`), added to its sigma: on v22 and v23 of
+the shared shore photos that line's roll is 0.14 and 0.17 deg above the 1.163 deg (spread 0.012)
+of the same view's eight clean frames, on which the two register without a rotation beyond 0.05
+deg (``python -m bench.same_view``, split-half registration); the brighter glitter on one side
+raises the edge more there. Low confidence: two frames of one camera. [deg]"""
+GLITTER_ROW_SHARE = 3.0 / 720.0
+"""Systematic error of such a line's row, as a share of the frame's height, added to its sigma:
+the line lay 2.9 and 3.6 px (median) over the same view's clean horizon registered on the fixed
+scene, in frames 720 rows high (``python -m bench.same_view``); a dip anomaly would explain it as
+well as the glitter does. Low confidence, as above. [-]"""
+
 
 class HorizonNotFound(ValueError):
     """No horizon line could be told from the image."""
@@ -55,7 +68,10 @@ class FitQuality:
     ``correlation_length_px`` [px]; ``sigma_roll_rad``, ``sigma_pitch_rad`` both parts propagated
     through the estimator [rad], and ``sigma_roll_correlated_rad``, ``sigma_pitch_correlated_rad`` what
     the correlated part alone gives [rad] (the two add in quadrature, with the white part's, to the
-    total); ``separation`` of sky and sea beside the line (sea_sky only) [-].
+    total); ``separation`` of sky and sea beside the line (sea_sky only) [-];
+    ``sigma_roll_glitter_rad``, ``sigma_pitch_glitter_rad`` the systematic part a line on the sky's
+    lower edge over glitter up to the horizon adds in quadrature (:data:`GLITTER_ROLL_DEG`,
+    :data:`GLITTER_ROW_SHARE`), zero for any other line [rad].
     """
 
     n_inliers: int
@@ -71,6 +87,8 @@ class FitQuality:
     sigma_roll_correlated_rad: float
     sigma_pitch_correlated_rad: float
     separation: float | None
+    sigma_roll_glitter_rad: float = 0.0
+    sigma_pitch_glitter_rad: float = 0.0
 
 
 def residual_model(cols, residuals, smooth_px=None):
@@ -239,6 +257,14 @@ def assess(fit, geometry: CameraGeometry, edges: EdgePoints | None = None, bound
     if fit.method == "curve_fit":
         # its own Jacobian errors already carry the curve; keep the larger
         sigma_beta, sigma_pitch = max(sigma_beta, fit.sigma_beta_rad), max(sigma_pitch, fit.sigma_pitch_rad)
+    roll_glitter = pitch_glitter = 0.0
+    if boundary is not None and boundary.glitter:
+        # a systematic error of the edge over glitter, not averaged down by the columns
+        row_glitter = GLITTER_ROW_SHARE * geometry.height_px
+        roll_glitter = math.radians(GLITTER_ROLL_DEG)
+        _, pitch_glitter = _angle_sigmas(geometry, fit.slope_px, fit.centre_row_px, fit.beta_rad, np.diag([row_glitter**2, 0.0]))
+        sigma_beta, sigma_pitch = math.hypot(sigma_beta, roll_glitter), math.hypot(sigma_pitch, pitch_glitter)
+        cov = cov + np.diag([row_glitter**2, 0.0])
     quality = FitQuality(
         n_inliers=n_in,
         inlier_fraction=n_in / w,
@@ -253,6 +279,8 @@ def assess(fit, geometry: CameraGeometry, edges: EdgePoints | None = None, bound
         sigma_roll_correlated_rad=min(sigma_beta_c, sigma_beta),
         sigma_pitch_correlated_rad=min(sigma_pitch_c, sigma_pitch),
         separation=None if boundary is None else float(boundary.separation),
+        sigma_roll_glitter_rad=roll_glitter,
+        sigma_pitch_glitter_rad=pitch_glitter,
     )
     return replace(
         fit,

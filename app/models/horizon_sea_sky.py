@@ -61,7 +61,9 @@ class SeaSkyBoundary:
     ``columns_px``, ``rows_px``: the inliers, one per column at most [px]; ``open_sea``: (W,) the
     columns where the fitted line has sky above and sea below; ``separation``: of the local sky and
     sea classes [-]; ``fall_snr``: median fall at the inliers over the band's noise [-];
-    ``lines_tried``: region-model lines examined.
+    ``lines_tried``: region-model lines examined; ``glitter``: the line is the sky's lower edge over
+    glitter up to the horizon (the texture cue), which the quality gates give a systematic error
+    (:data:`app.models.horizon_quality.GLITTER_ROLL_DEG`).
     """
 
     columns_px: np.ndarray
@@ -70,6 +72,7 @@ class SeaSkyBoundary:
     separation: float
     fall_snr: float
     lines_tried: int
+    glitter: bool = False
 
 
 SEARCH_WIDTH_PX = 640
@@ -285,7 +288,7 @@ def _texture_on_frame(image, seed_line, factor, threshold, scale, lines_tried, s
     open_sea = np.zeros(w, bool)
     open_sea[c_in.astype(int)] = sea[c_in.astype(int)]
     snr = float(np.median(water[c_in.astype(int)] / np.maximum(sky_noise[c_in.astype(int)], 0.5)))
-    return SeaSkyBoundary(c_in, r_in, open_sea, seed_line.separation, snr, lines_tried)
+    return SeaSkyBoundary(c_in, r_in, open_sea, seed_line.separation, snr, lines_tried, glitter=True)
 
 
 def _sea_between_glints_or_raise(sea: np.ndarray, cols: np.ndarray) -> None:

@@ -356,6 +356,17 @@ class PhotoResult(ResultModel):
         "(it adds in quadrature to the white part's). [deg]"
     )
     sigma_pitch_correlated_deg: float = Field(description="The part of sigma_pitch_deg the correlated residuals give. [deg]")
+    sigma_roll_glitter_deg: float = Field(
+        0.0,
+        description="The part of sigma_roll_deg that glitter up to the horizon adds: zero unless the line is the sky's "
+        "lower edge over glitter, whose roll read on the shared shore photos departs from the same view's clean frames "
+        "by this much (app.models.horizon_quality.GLITTER_ROLL_DEG). [deg]",
+    )
+    sigma_pitch_glitter_deg: float = Field(
+        0.0,
+        description="The part of sigma_pitch_deg that glitter up to the horizon adds: the row by which such a line lay "
+        "over the same view's clean horizon on the shared photos (app.models.horizon_quality.GLITTER_ROW_SHARE). [deg]",
+    )
     line_px: tuple[tuple[float, float], tuple[float, float]] = Field(
         description="The detected line on the first and last columns, ((0, row), (W-1, row)). [px]"
     )

@@ -1,10 +1,12 @@
 """The lab's API: a small run at once, background jobs, the photo measurement, and every bad input refused."""
 
 import io
+import math
 import re
 import struct
 import time
 import zlib
+from pathlib import Path
 
 import cv2
 import numpy as np
@@ -312,6 +314,29 @@ def test_a_jpeg_rendered_by_the_lab_gives_back_its_roll(client):
         method="curve_fit",
     )
     assert custom.status_code == 200 and custom.json()["roll_deg"] == pytest.approx(3.0, abs=0.05)
+
+
+SHORE_PHOTOS = Path("/work/shared/horizon-photos")
+SHORE_CAMERA = (
+    '{"sensor_width_mm": 5.6, "sensor_height_mm": 3.15, "image_width_px": 1280, "image_height_px": 720, "focal_length_mm": 4}'
+)
+
+
+@pytest.mark.skipif(not SHORE_PHOTOS.is_dir(), reason="the shared photos are not on this machine")
+def test_a_line_over_glitter_carries_the_glitter_systematic_and_a_clean_line_none(client):
+    def measured(name):
+        r = _measure(client, (SHORE_PHOTOS / name).read_bytes(), camera=SHORE_CAMERA, height_m="10", k1="0.054")
+        assert r.status_code == 200, r.text
+        return r.json()
+
+    glitter, clean = measured("shore_v23.jpeg"), measured("shore_v7.jpeg")
+    assert glitter["sigma_roll_glitter_deg"] == pytest.approx(0.17)
+    assert glitter["sigma_roll_deg"] >= glitter["sigma_roll_glitter_deg"]
+    # 3 px of 720 rows through a 4 mm lens on 3.15 mm: about 0.19 deg of pitch
+    assert glitter["sigma_pitch_glitter_deg"] == pytest.approx(math.degrees(math.atan(3.0 * 3.15 / 720 / 4.0)), rel=0.05)
+    assert glitter["sigma_pitch_deg"] >= glitter["sigma_pitch_glitter_deg"]
+    assert clean["sigma_roll_glitter_deg"] == 0.0 and clean["sigma_pitch_glitter_deg"] == 0.0
+    assert clean["sigma_roll_deg"] < 0.05
 
 
 def _png_chunk(kind: bytes, payload: bytes) -> bytes:

@@ -207,7 +207,25 @@ def test_a_shared_sea_photo_shows_its_horizon_and_what_the_line_rests_on(live_se
     correlated = float(figures["photo_sigma_roll_correlated_deg"].locator(".angle").get_attribute("data-deg"))
     assert 0 < correlated <= sigma < 0.5
     assert "Sky-sea boundary" in figures["photo_method"].inner_text()
+    # a clean horizon: no systematic for glitter
+    assert page.locator("[data-key=photo_glitter]").count() == 0
     page.locator("#photo").screenshot(path=str(tmp_path / "photo-found.png"))
+    assert page.problems == []
+
+
+@pytest.mark.skipif(not SHORE_PHOTOS.is_dir(), reason="the shared photos are not on this machine")
+def test_a_photo_with_glitter_up_to_the_horizon_shows_what_the_glitter_adds_to_sigma(live_server, page):
+    page.goto(live_server + SHORE_PLAN)
+    page.locator("#lab-preview").wait_for()
+    page.set_input_files("#f-photo-file", str(SHORE_PHOTOS / "shore_v23.jpeg"))
+    page.click("#photo-form button[type=submit]")
+    page.locator("#photo-overlay").wait_for()
+    glitter = page.locator("[data-key=photo_glitter]")
+    assert glitter.is_visible()
+    assert "Glitter up to the horizon" in glitter.inner_text() and "clean frames" in glitter.inner_text()
+    added = float(glitter.locator(".angle").first.get_attribute("data-deg"))
+    sigma = float(page.locator("[data-key=photo_sigma_roll_deg] .angle").first.get_attribute("data-deg"))
+    assert added == pytest.approx(0.17) and added <= sigma < 0.2
     assert page.problems == []
 
 

@@ -56,6 +56,8 @@ def measure(
         sigma_pitch_deg=m.sigma_pitch_deg,
         sigma_roll_correlated_deg=math.degrees(q.sigma_roll_correlated_rad),
         sigma_pitch_correlated_deg=math.degrees(q.sigma_pitch_correlated_rad),
+        sigma_roll_glitter_deg=math.degrees(q.sigma_roll_glitter_rad),
+        sigma_pitch_glitter_deg=math.degrees(q.sigma_pitch_glitter_rad),
         line_px=m.line_px,
         n_points=len(m.points_px),
         n_inliers=q.n_inliers,
