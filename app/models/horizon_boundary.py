@@ -20,7 +20,7 @@ import numpy as np
 
 from app.models.horizon_edges import _refine, _smooth_columns
 from app.models.horizon_region import COARSE_WIDTH_PX, RegionLine, with_texture
-from app.models.horizon_robust_fit import BoundaryCandidates
+from app.models.horizon_robust_fit import BoundaryCandidates, median
 
 CANDIDATES_PER_COLUMN = 3
 """Falls kept per column as horizon candidates. [-]"""
@@ -125,10 +125,10 @@ def _local_sky(coarse: CoarseCopy, line: RegionLine, top_px: float = 0.0) -> tup
         m = seg[None, :] == k
         sk, se = small[sky_mask & m], small[sea_mask & m]
         sky = sk.mean(axis=0) if len(sk) >= 4 else all_sky
-        c = float(np.median(np.linalg.norm(se - sky, axis=1))) if len(se) >= 4 else 0.0
+        c = float(median(np.linalg.norm(se - sky, axis=1))) if len(se) >= 4 else 0.0
         skies.append(sky)
         contrasts.append(c)
-    contrasts = np.maximum(np.asarray(contrasts), max(1.0, 0.25 * float(np.median(contrasts))))
+    contrasts = np.maximum(np.asarray(contrasts), max(1.0, 0.25 * float(median(contrasts))))
     centres = (np.arange(SKY_SEGMENTS) + 0.5) * ws * coarse.factor_x / SKY_SEGMENTS - 0.5
     cols = np.arange(w)
     sky_cols = np.stack([np.interp(cols, centres, np.asarray(skies)[:, c]) for c in range(small.shape[2])], axis=1)
@@ -224,7 +224,7 @@ def boundary_points(
     profile = strip[start[None, :] - top + np.arange(length)[:, None], cols[None, :]]
     profile = _smooth_columns(np.ascontiguousarray(profile, dtype=np.float32), smooth_px)
     grad = np.diff(profile, axis=0)
-    noise = 1.4826 * float(np.median(np.abs(grad - np.median(grad)))) + 1e-6
+    noise = 1.4826 * float(median(np.abs(grad - median(grad)))) + 1e-6
     fall = -grad
     # local maxima of the fall over +-2 rows
     peaks = (fall == cv2.dilate(fall, np.ones((5, 1), np.uint8))) & (fall > 0)

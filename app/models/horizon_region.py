@@ -18,6 +18,8 @@ from dataclasses import dataclass
 import cv2
 import numpy as np
 
+from app.models.horizon_robust_fit import median
+
 COARSE_WIDTH_PX = 128
 """Width of the copy the region model searches. [px]"""
 
@@ -108,11 +110,16 @@ def region_features(image: np.ndarray, width_px: int = COARSE_WIDTH_PX) -> np.nd
     texture = cv2.resize(np.abs(cv2.Laplacian(mid, cv2.CV_32F, ksize=3)), size, interpolation=cv2.INTER_AREA)
     features = np.concatenate([colour, np.log1p(texture)[..., None]], axis=2)
     flat = features.reshape(-1, features.shape[2])
-    spread = 1.4826 * np.median(np.abs(flat - np.median(flat, axis=0)), axis=0)
+    spread = 1.4826 * _column_medians(np.abs(flat - _column_medians(flat)))
     # a channel that hardly varies (a* and b* of a grey frame) must not be blown up into noise
     floor = np.r_[np.full(colour.shape[2], FEATURE_FLOOR), TEXTURE_FLOOR]
     spread = np.maximum(spread, floor)
     return (features / spread).astype(np.float32)
+
+
+def _column_medians(values: np.ndarray) -> np.ndarray:
+    """np.median(values, axis=0) of an (N, F) array, the same numbers (:func:`app.models.horizon_robust_fit.median`)."""
+    return np.array([median(values[:, j]) for j in range(values.shape[1])], dtype=values.dtype)
 
 
 def region_lines(image: np.ndarray, max_slope_deg: float = MAX_SLOPE_DEG, per_criterion: int = 2) -> list[RegionLine]:
@@ -202,8 +209,8 @@ def region_lines(image: np.ndarray, max_slope_deg: float = MAX_SLOPE_DEG, per_cr
     # are candidates too, for a sea of glitter over a smooth beach draws both criteria down there
     smooth_above = above[:, nf] / n_a < below[:, nf] / n_b
     lines: list[RegionLine] = []
-    medians = [float(np.median(j)) for j in criteria]
-    for (j, median), subset, wanted in [
+    medians = [float(median(j)) for j in criteria]
+    for (j, typical), subset, wanted in [
         (c, m, k) for c in zip(criteria, medians) for m, k in ((np.ones_like(smooth_above), per_criterion), (smooth_above, 1))
     ]:
         order = np.argsort(-np.where(subset, j, -np.inf))[: int(subset.sum())]
@@ -213,7 +220,7 @@ def region_lines(image: np.ndarray, max_slope_deg: float = MAX_SLOPE_DEG, per_cr
             cand = RegionLine(
                 centre_row_px=float(oo[best]) * factor_y - 0.5,
                 slope=float(ss[best]) * factor_y / factor_x,
-                score=float(j[best] / median),
+                score=float(j[best] / typical),
                 band_px=band,
             )
             if all(abs(cand.centre_row_px - q.centre_row_px) > band or abs(cand.slope - q.slope) * w / 2.0 > band for q in lines):

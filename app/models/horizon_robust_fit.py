@@ -11,6 +11,28 @@ from dataclasses import dataclass
 
 import numpy as np
 
+
+def median(values) -> np.floating:
+    """np.median of all the values, the same number bit for bit, in a fraction of its time.
+
+    numpy's median selects its two middle ranks in one partition, a path its SIMD selection does
+    not take: 0.35 ms for 32 000 float32 values on this machine's numpy. One rank's partition
+    (0.03 ms) and the largest value below it give the same two values, whose mean numpy's own
+    np.mean takes as np.median does. Values that are not floating point, or hold a NaN, go to
+    np.median itself. [units of the values]
+    """
+    a = np.asarray(values).ravel()
+    n = a.size
+    if n == 0 or a.dtype.kind != "f":
+        return np.median(a)
+    half = n // 2
+    part = np.partition(a, half)
+    if np.isnan(part[half:].max()):
+        return np.median(a)
+    middle = part[half : half + 1] if n % 2 else np.array([part[:half].max(), part[half]], dtype=a.dtype)
+    return np.mean(middle)
+
+
 RANSAC_HYPOTHESES = 300
 """Line hypotheses drawn from pairs of candidates. [-]"""
 
@@ -69,7 +91,7 @@ def robust_line(candidates: BoundaryCandidates, width_px: int, threshold_px: flo
         raise ValueError("boundary candidates span too little of the width")
     i, j = i[keep], j[keep]
     slope = (r[j] - r[i]) / (c[j] - c[i])
-    support = _support(c, r, np.minimum(f / np.median(f), 3.0), i, slope, threshold_px)
+    support = _support(c, r, np.minimum(f / median(f), 3.0), i, slope, threshold_px)
     best = int(np.argmax(support))
     line = (slope[best], r[i[best]] - slope[best] * c[i[best]])
     for _ in range(4):
@@ -78,7 +100,7 @@ def robust_line(candidates: BoundaryCandidates, width_px: int, threshold_px: flo
             raise ValueError("too few boundary points on one line")
         b, a = np.polyfit(c_in, r_in, 1)
         res = r_in - (a + b * c_in)
-        spread = 1.4826 * float(np.median(np.abs(res)))
+        spread = 1.4826 * float(median(np.abs(res)))
         keep = np.abs(res) < max(0.75, 3.5 * spread)
         b, a = np.polyfit(c_in[keep], r_in[keep], 1)
         line = (b, a)
@@ -158,7 +180,7 @@ def refine_boundary(candidates: BoundaryCandidates, width_px: int, line, thresho
         for _ in range(2):
             coef = np.linalg.lstsq(basis[keep], r_in[keep], rcond=None)[0]
             res = r_in - basis @ coef
-            spread = 1.4826 * float(np.median(np.abs(res[keep])))
+            spread = 1.4826 * float(median(np.abs(res[keep])))
             keep = np.abs(res) < max(0.75, 3.5 * spread)
         bow = MAX_BOW * width_px
         if abs(coef[2]) > bow:
