@@ -42,9 +42,10 @@ GLITTER_ROLL_DEG = 0.17
 """Systematic roll error of a line that is the sky's lower edge over glitter up to the horizon
 (:attr:`app.models.horizon_sea_sky.SeaSkyBoundary.glitter`), added to its sigma: on v22 and v23 of
 the shared shore photos that line's roll is 0.14 and 0.17 deg above the 1.163 deg (spread 0.012)
-of the same view's eight clean frames, on which the two register without a rotation beyond 0.05
-deg (``python -m bench.same_view``, split-half registration); the brighter glitter on one side
-raises the edge more there. Low confidence: two frames of one camera. [deg]"""
+of the same view's eight clean frames; v23 registers on them (``bench.same_view``'s registration,
+each half of the width on its own) without a rotation beyond 0.04 deg, v22 less surely (0.03 to
+0.24 deg). The brighter glitter on one side may raise the edge more there. Low confidence: two
+frames of one camera. [deg]"""
 GLITTER_ROW_SHARE = 3.0 / 720.0
 """Systematic error of such a line's row, as a share of the frame's height, added to its sigma:
 the line lay 2.9 and 3.6 px (median) over the same view's clean horizon registered on the fixed
