@@ -222,7 +222,7 @@ def test_a_photo_with_glitter_up_to_the_horizon_shows_what_the_glitter_adds_to_s
     page.locator("#photo-overlay").wait_for()
     glitter = page.locator("[data-key=photo_glitter]")
     assert glitter.is_visible()
-    assert "Glitter up to the horizon" in glitter.inner_text() and "clean frames" in glitter.inner_text()
+    assert "Glitter up to the horizon" in glitter.inner_text() and "clean horizon" in glitter.inner_text()
     added = float(glitter.locator(".angle").first.get_attribute("data-deg"))
     sigma = float(page.locator("[data-key=photo_sigma_roll_deg] .angle").first.get_attribute("data-deg"))
     assert added == pytest.approx(0.17) and added <= sigma < 0.2
