@@ -27,7 +27,6 @@ from app.catalog import CameraCatalog
 from app.errors import InputError
 from app.models.camera import PinholeCamera
 from app.models.earth import horizon_distance
-from app.models.horizon_image import horizon_truth
 from app.schemas import lab as s
 from app.schemas.horizon import OperatingPointRequest
 from app.services.admission import CLIENT, LAB_RUNS
@@ -58,6 +57,7 @@ from app.services.lab.plan import (  # noqa: F401
     operating_request,
     plan_key,
     plan_pitch_rad,
+    plan_truth,
     prepare,
     rendered_camera,
 )
@@ -175,16 +175,7 @@ def _result(catalog, req, camera, plan, main: MonteCarloResult, points, stopped:
     op = operating_point.evaluate(rendered, op_req)
     _, sea_description, _ = operating_point.sea(req)
     distance = float(horizon_distance(plan.height_m, plan.refraction_k, plan.earth_radius_m))
-    pitch = plan_pitch_rad(plan)
-    truth = horizon_truth(
-        g,
-        plan.height_m,
-        math.radians(plan.roll_deg),
-        pitch,
-        math.radians(plan.rotation_deg),
-        plan.refraction_k,
-        plan.earth_radius_m,
-    )
+    truth = plan_truth(plan)
     # eq. (3) as the planner evaluates it (geometric alpha with the edge point's own distance, the
     # horizon page's m_beta), for the pixels rendered; the core's MonteCarloResult.analytic_m_beta_rad
     # takes the paper's edge distance instead and comes out 26 % lower on the FC220

@@ -135,16 +135,7 @@ def _check_size(plan: LabPlan, req: s.LabRequest) -> int:
 def _check_frame(plan: LabPlan) -> None:
     """The horizon must cross the first and last columns inside the frame, whatever the jitter draws."""
     g = plan_geometry(plan)
-    pitch = -plan_dip_rad(plan) if plan.pitch_deg is None else math.radians(plan.pitch_deg)
-    truth = horizon_truth(
-        g,
-        plan.height_m,
-        math.radians(plan.roll_deg),
-        pitch,
-        math.radians(plan.rotation_deg),
-        plan.refraction_k,
-        plan.earth_radius_m,
-    )
+    truth = plan_truth(plan)
     margin = plan.pitch_jitter_px + 0.5 * g.width_px * math.tan(math.radians(plan.roll_jitter_deg)) + 2.0
     inside = lambda row: math.isfinite(row) and margin <= row <= g.height_px - 1 - margin  # noqa: E731
     if not inside(truth.centre_row_px):
@@ -275,3 +266,17 @@ def needs_job(catalog: CameraCatalog, req: s.LabRequest, store: JobStore = JOBS)
     except InputError:
         return False
     return store.cached(plan_key(req, camera)) is None and not is_sync(req, work)
+
+
+def plan_truth(plan: LabPlan):
+    """The true horizon of the plan's scene in its rendered frame, at the plan's pitch
+    (:func:`plan_pitch_rad`): an :class:`app.models.horizon_image.HorizonTruth`."""
+    return horizon_truth(
+        plan_geometry(plan),
+        plan.height_m,
+        math.radians(plan.roll_deg),
+        plan_pitch_rad(plan),
+        math.radians(plan.rotation_deg),
+        plan.refraction_k,
+        plan.earth_radius_m,
+    )
