@@ -161,17 +161,22 @@ SHORE_PLAN = (
 )
 
 
+def _choose_photo(page, live_server, photo) -> None:
+    """The lab page of the shore camera's plan, with ``photo`` chosen in its upload form."""
+    page.goto(live_server + SHORE_PLAN)
+    page.locator("#lab-preview").wait_for()
+    page.set_input_files("#f-photo-file", str(photo))
+
+
 def _number(text: str) -> float:
     return float(re.search(r"-?\d+(\.\d+)?", text.replace("−", "-")).group(0))
 
 
 @pytest.mark.skipif(not SHORE_PHOTOS.is_dir(), reason="the shared photos are not on this machine")
 def test_a_shared_sea_photo_shows_its_horizon_and_what_the_line_rests_on(live_server, page, tmp_path):
-    page.goto(live_server + SHORE_PLAN)
-    page.locator("#lab-preview").wait_for()
+    _choose_photo(page, live_server, SHORE_PHOTOS / "shore_v7.jpeg")
     # the sky-sea detector is offered and chosen by default
     assert page.locator("#f-photo-method").input_value() == "sea_sky"
-    page.set_input_files("#f-photo-file", str(SHORE_PHOTOS / "shore_v7.jpeg"))
     page.click("#photo-form button[type=submit]")
     page.locator("#photo-overlay").wait_for()
     page.wait_for_function("() => document.querySelector('#photo-overlay').naturalWidth > 0")
@@ -215,9 +220,7 @@ def test_a_shared_sea_photo_shows_its_horizon_and_what_the_line_rests_on(live_se
 
 @pytest.mark.skipif(not SHORE_PHOTOS.is_dir(), reason="the shared photos are not on this machine")
 def test_a_photo_with_glitter_up_to_the_horizon_shows_what_the_glitter_adds_to_sigma(live_server, page):
-    page.goto(live_server + SHORE_PLAN)
-    page.locator("#lab-preview").wait_for()
-    page.set_input_files("#f-photo-file", str(SHORE_PHOTOS / "shore_v23.jpeg"))
+    _choose_photo(page, live_server, SHORE_PHOTOS / "shore_v23.jpeg")
     page.click("#photo-form button[type=submit]")
     page.locator("#photo-overlay").wait_for()
     glitter = page.locator("[data-key=photo_glitter]")
@@ -235,9 +238,7 @@ def test_a_photo_without_sky_is_refused_with_its_reason_on_the_page(live_server,
     image = cv2.imread(str(SHORE_PHOTOS / "shore_v7.jpeg"))
     photo = tmp_path / "sea-only.jpg"
     cv2.imwrite(str(photo), cv2.resize(image[380:], (1280, 720)))
-    page.goto(live_server + SHORE_PLAN)
-    page.locator("#lab-preview").wait_for()
-    page.set_input_files("#f-photo-file", str(photo))
+    _choose_photo(page, live_server, photo)
     page.click("#photo-form button[type=submit]")
     reason = page.locator("[data-key=photo_refusal]")
     reason.wait_for()
@@ -252,9 +253,7 @@ def test_a_photo_without_sky_is_refused_with_its_reason_on_the_page(live_server,
 @pytest.mark.skipif(not SHORE_PHOTOS.is_dir(), reason="the shared photos are not on this machine")
 def test_a_photo_is_measured_with_the_lens_distortion_given_on_the_page(live_server, page):
     # the shore camera's plumb-line k1 (bench/horizon_photos.json) straightens the bowed horizon
-    page.goto(live_server + SHORE_PLAN)
-    page.locator("#lab-preview").wait_for()
-    page.set_input_files("#f-photo-file", str(SHORE_PHOTOS / "shore_v7.jpeg"))
+    _choose_photo(page, live_server, SHORE_PHOTOS / "shore_v7.jpeg")
     page.click(".photo-distortion summary")
     page.fill("#f-photo-k1", "0.054")
     page.click("#photo-form button[type=submit]")
