@@ -18,6 +18,7 @@ import pytest
 from app.models.camera import PinholeCamera
 from app.models.horizon_error import InputErrors, slope_mean_error
 from app.services.lab import core
+from app.services.lab import pool as lab_pool
 from app.services.lab.core import (
     LabPlan,
     MonteCarloRun,
@@ -141,16 +142,16 @@ def test_a_kept_pool_ends_with_the_process_that_started_it_even_when_that_is_kil
     owner = subprocess.Popen([sys.executable, "-c", OWNER], stdin=subprocess.PIPE, stdout=subprocess.PIPE, cwd=ROOT, text=True)
     try:
         pids = [int(pid) for pid in owner.stdout.readline().split()]
-        assert len(pids) == 2 and all(core._running(pid) for pid in pids)
+        assert len(pids) == 2 and all(lab_pool._running(pid) for pid in pids)
     finally:
         owner.kill()
         owner.wait()
         owner.stdout.close()
         owner.stdin.close()
     deadline = time.monotonic() + 30
-    while any(core._running(pid) for pid in pids) and time.monotonic() < deadline:
+    while any(lab_pool._running(pid) for pid in pids) and time.monotonic() < deadline:
         time.sleep(0.1)
-    assert not any(core._running(pid) for pid in pids)
+    assert not any(lab_pool._running(pid) for pid in pids)
 
 
 def test_progress_is_reported_and_a_run_can_be_cancelled():
