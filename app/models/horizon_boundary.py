@@ -20,7 +20,7 @@ import numpy as np
 
 from app.models.horizon_edges import _refine, _smooth_columns
 from app.models.horizon_region import COARSE_WIDTH_PX, RegionLine, with_texture
-from app.models.horizon_robust_fit import BoundaryCandidates, median
+from app.models.horizon_robust_fit import BoundaryCandidates, median, percentile
 
 CANDIDATES_PER_COLUMN = 3
 """Falls kept per column as horizon candidates. [-]"""
@@ -221,7 +221,7 @@ def boundary_points(
         strip = pix[top:bottom].astype(np.float32) @ weights.astype(np.float32) - np.float32(offset)
     if across_px > 0:
         strip = cv2.blur(strip, (2 * across_px + 1, 1), borderType=cv2.BORDER_REPLICATE)
-    profile = strip[start[None, :] - top + np.arange(length)[:, None], cols[None, :]]
+    profile = _down_columns(strip, start[None, :] - top + np.arange(length)[:, None])
     profile = _smooth_columns(np.ascontiguousarray(profile, dtype=np.float32), smooth_px)
     grad = np.diff(profile, axis=0)
     noise = 1.4826 * float(median(np.abs(grad - median(grad)))) + 1e-6
@@ -232,10 +232,10 @@ def boundary_points(
     peaks[:guard] = peaks[-guard:] = False
     score = np.where(peaks, fall, 0.0)
     k = min(CANDIDATES_PER_COLUMN, score.shape[0])
-    idx = np.argpartition(-score, k - 1, axis=0)[:k]
+    idx = _strongest_rows(score, k)
     f = np.take_along_axis(score, idx, axis=0)
     present = (f > 0) & _smooth_above(texture_map, start, length, idx, scale) & _sky_above(profile, idx, scale)
-    sub = np.stack([_refine(grad, np.clip(i, guard, grad.shape[0] - guard - 1), 2, "centroid") for i in idx])
+    sub = _refine(grad, np.clip(idx, guard, grad.shape[0] - guard - 1), 2, "centroid")
     rows = np.where(present, start[None, :] + sub, np.nan)
     return BoundaryCandidates(
         columns_px=np.broadcast_to(cols.astype(float), rows.shape).copy(),
@@ -247,6 +247,32 @@ def boundary_points(
         band_top_px=start.astype(float),
         separation=separation,
     )
+
+
+def _strongest_rows(score: np.ndarray, k: int) -> np.ndarray:
+    """(k, W) the rows of each column's k highest positive scores, highest first, as
+    ``np.argpartition(-score, k - 1, axis=0)[:k]`` places them; below a column's last positive
+    score, some row whose score is 0 (``score`` is never negative).
+
+    k + 1 rounds of each column's first largest score on a transposed copy, a third of
+    np.argpartition's time along the first axis; a column where two of its k + 1 highest positive
+    scores are equal, whose order numpy's selection decides its own way, takes np.argpartition's. [px]
+    """
+    w = score.shape[1]
+    cols = np.arange(w)
+    left = score.T.copy()
+    rows = np.empty((k, w), np.intp)
+    highest = np.empty((k + 1, w), score.dtype)
+    for i in range(k + 1):
+        best = np.argmax(left, axis=1)
+        highest[i] = left[cols, best]
+        if i < k:
+            rows[i] = best
+            left[cols, best] = -np.inf
+    tied = np.any((highest[:-1] == highest[1:]) & (highest[1:] > 0), axis=0)
+    if np.any(tied):
+        rows[:, tied] = np.argpartition(-score[:, tied], k - 1, axis=0)[:k]
+    return rows
 
 
 SKY_ABOVE_GAP_PX = 2
@@ -263,12 +289,11 @@ def _sky_above(profile: np.ndarray, idx: np.ndarray, scale: float = 1.0) -> np.n
     """(K, W) True where every row from :data:`SKY_ABOVE_GAP_PX` to that plus :data:`SKY_ABOVE_REACH_PX`
     above a fall is on the sky's side of the profile (above 1/2, the level :func:`open_sea_columns`
     reads): the fall is the first departure from the sky going down the column."""
-    n, w = profile.shape
-    cols = np.arange(w)
+    n = profile.shape[0]
     gap, reach = round(SKY_ABOVE_GAP_PX * scale), round(SKY_ABOVE_REACH_PX * scale)
     offsets = np.arange(gap, gap + reach + 1)
     rows = np.clip(idx[:, None, :] - offsets[None, :, None] + 1, 0, n - 1)
-    return profile[rows, cols[None, None, :]].min(axis=1) > 0.5
+    return _down_columns(profile, rows).min(axis=1) > 0.5
 
 
 LOCAL_TEXTURE_GAP_PX = 3
@@ -287,14 +312,36 @@ def _smooth_above(texture_map: np.ndarray, start: np.ndarray, length: int, idx: 
     margin = reach + gap + 2
     cols = np.arange(w)
     rows = np.clip(start[None, :] - margin + np.arange(length + 2 * margin)[:, None], 0, h - 1)
-    texture = texture_map[rows, cols[None, :]]
-    cum = np.concatenate([np.zeros((1, w), np.float32), np.cumsum(texture, axis=0)], axis=0)
+    texture = _down_columns(texture_map, rows)
+    cum = _running_sums(texture)
     # the fall idx lies between band rows idx and idx + 1, extended rows idx + margin and idx + margin + 1
     top = idx + margin
     above = (cum[top - gap + 1, cols] - cum[top - gap - reach + 1, cols]) / reach
     below = (cum[top + gap + reach + 1, cols] - cum[top + gap + 1, cols]) / reach
-    floor = np.float32(np.percentile(texture, 10))
+    floor = np.float32(percentile(texture, 10))
     return above <= MAX_TEXTURE_RATIO * below + floor
+
+
+def _down_columns(array: np.ndarray, rows: np.ndarray) -> np.ndarray:
+    """``array[rows[..., c], c]`` of an (H, W) array for (..., W) rows, through one index into its
+    elements where its rows follow each other in memory (one channel of an (H, W, C) stack does):
+    the same values in half the time of the two-index gather."""
+    h, w = array.shape
+    cols = np.arange(w)
+    if array.strides[0] != w * array.strides[1]:
+        return array[rows, cols]
+    flat = np.lib.stride_tricks.as_strided(array, shape=(h * w,), strides=(array.strides[1],), writeable=False)
+    return flat[rows * w + cols]
+
+
+def _running_sums(values: np.ndarray) -> np.ndarray:
+    """(N + 1, W) the sums of an (N, W) array's first 0 to N rows, column by column: np.cumsum
+    down the columns with a row of zeros on top, the same float32 additions in the same order,
+    added a row at a time (a third of np.cumsum's time along the first axis)."""
+    cum = np.zeros((values.shape[0] + 1, values.shape[1]), np.result_type(np.float32, values.dtype))
+    for i in range(values.shape[0]):
+        np.add(cum[i], values[i], out=cum[i + 1])
+    return cum
 
 
 def open_sea_columns(
@@ -319,13 +366,12 @@ def open_sea_columns(
     profile = candidates.profile
     n = profile.shape[0]
     local = rows_px - candidates.band_top_px
-    cols = np.arange(profile.shape[1])
     offsets = np.arange(gap_px, gap_px + reach_px + 1e-9)
 
     def mean_at(sign):
         idx = np.rint(local[None, :] + sign * offsets[:, None]).astype(int)
         inside = (idx >= 0) & (idx < n)
-        values = profile[np.clip(idx, 0, n - 1), cols[None, :]]
+        values = _down_columns(profile, np.clip(idx, 0, n - 1))
         return np.where(inside.all(axis=0), values.mean(axis=0), np.nan)
 
     above, below = mean_at(-1.0), mean_at(1.0)
@@ -355,9 +401,8 @@ def _boundary_points_in_strip(image: np.ndarray, line: RegionLine, coarse: Coars
 
 def _texture_ratio(texture: np.ndarray, line_rows: np.ndarray, gap_px: int = 4, reach_px: int = 24) -> float:
     """Mean |Laplacian| from ``gap_px`` to ``gap_px + reach_px`` above the line over the same below. [-]"""
-    h, w = texture.shape
+    h = texture.shape[0]
     offsets = np.arange(gap_px, gap_px + reach_px)
-    cols = np.arange(w)
     up = np.clip(np.rint(line_rows[None, :] - offsets[:, None]).astype(int), 0, h - 1)
     down = np.clip(np.rint(line_rows[None, :] + offsets[:, None]).astype(int), 0, h - 1)
-    return float(texture[up, cols[None, :]].mean() / (texture[down, cols[None, :]].mean() + 1e-6))
+    return float(_down_columns(texture, up).mean() / (_down_columns(texture, down).mean() + 1e-6))

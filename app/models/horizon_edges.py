@@ -61,7 +61,11 @@ def _coarse_band_centres(image: np.ndarray, columns: np.ndarray, smooth_px: floa
 
 
 def _refine(grad: np.ndarray, peak: np.ndarray, window: int, subpixel: str) -> np.ndarray:
-    """Sub-pixel offset of the edge from the start of the band, in gradient-sample units."""
+    """Sub-pixel offset of the edge from the start of the band, in gradient-sample units.
+
+    ``peak`` is (W,), a row of ``grad`` per column, or (K, W), K of them per column, each refined
+    as if alone. [px]
+    """
     cols = np.arange(grad.shape[1])
     if subpixel == "none":
         return peak + 0.5
@@ -75,12 +79,13 @@ def _refine(grad: np.ndarray, peak: np.ndarray, window: int, subpixel: str) -> n
     # the centroid of the signed gradient: exact for an area-sampled step, and unbiased by noise
     # in the flanks (which would pull a centroid of |gradient| towards the peak sample). The sky's
     # and the sea's own gradients, measured just outside the window, are taken off each side.
-    k = np.arange(-window, window + 1)[:, None]
+    along = (-1,) + (1,) * peak.ndim  # the rows about the peak on a new first axis
+    k = np.arange(-window, window + 1).reshape(along)
     sign = np.sign(grad[peak, cols])
-    g = grad[peak[None, :] + k, cols[None, :]] * sign[None, :]
-    flank = np.arange(1, FLANK_PX + 1)[:, None]
-    above = (grad[peak[None, :] - window - flank, cols[None, :]] * sign[None, :]).mean(axis=0)
-    below = (grad[peak[None, :] + window + flank, cols[None, :]] * sign[None, :]).mean(axis=0)
+    g = grad[peak[None] + k, cols] * sign[None]
+    flank = np.arange(1, FLANK_PX + 1).reshape(along)
+    above = (grad[peak[None] - window - flank, cols] * sign[None]).mean(axis=0)
+    below = (grad[peak[None] + window + flank, cols] * sign[None]).mean(axis=0)
     g = g - np.where(k < 0, above, np.where(k > 0, below, 0.5 * (above + below)))
     total = g.sum(axis=0)
     with np.errstate(divide="ignore", invalid="ignore"):

@@ -33,6 +33,32 @@ def median(values) -> np.floating:
     return np.mean(middle)
 
 
+def percentile(values, q: float) -> np.floating:
+    """np.percentile(values, q) of all the values (its default, linear interpolation), the same
+    number bit for bit, from one rank's partition as :func:`median`.
+
+    The two ranks about (N - 1) q / 100 and their interpolation as numpy 2 computes them
+    (``numpy.lib._function_base_impl._lerp`` with a Python-number weight); values that are not
+    floating point, hold a NaN, or a q that is not a Python number go to np.percentile itself.
+    [units of the values]
+    """
+    a = np.asarray(values).ravel()
+    n = a.size
+    if n == 0 or a.dtype.kind != "f" or type(q) not in (int, float):
+        return np.percentile(a, q)
+    virtual = (n - 1) * np.true_divide(q, 100)
+    if not 0.0 <= virtual < n - 1:
+        return np.percentile(a, q)
+    below = int(np.floor(virtual))
+    part = np.partition(a, below + 1)
+    if np.isnan(part[below + 1 :].max()):
+        return np.percentile(a, q)
+    low, high = part[: below + 1].max(), part[below + 1]
+    gamma = float(virtual - np.floor(virtual))
+    step = high - low
+    return high - step * (1 - gamma) if gamma >= 0.5 else low + step * gamma
+
+
 RANSAC_HYPOTHESES = 300
 """Line hypotheses drawn from pairs of candidates. [-]"""
 
@@ -43,6 +69,7 @@ class BoundaryCandidates:
 
     ``columns_px``, ``rows_px``: (K, W) positions (NaN where a column has fewer) [px];
     ``fall``: the fall of the discriminant there, in units of the local sky-sea difference [-];
+    ``peak``: the band row of each fall, where ``rows_px`` holds one [px];
     ``noise``: robust standard deviation of the discriminant's row differences in the band [-];
     ``profile``: the smoothed discriminant of the band (rows x columns), sky 1 and sea 0 [-];
     ``band_top_px``: the full-resolution row of the band's first row in each column [px];
