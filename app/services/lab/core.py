@@ -2,10 +2,10 @@
 
 Pure functions (no web framework): :func:`render` one image, :func:`monte_carlo` over N seeded
 images on a process pool (:func:`monte_carlo_runs`: several runs as one queue on the pool
-:mod:`app.services.lab.pool` keeps warm),
-and :func:`measure_photo` for a user's own picture (from :mod:`app.services.lab.photo`, with
-:class:`PhotoRefused`); what a run says is in :mod:`app.services.lab.stats`. Angles here are in degrees where a person gives them (``_deg`` names); results
-carry radians (``_rad``) as the models do.
+:mod:`app.services.lab.pool` keeps warm), and :func:`measure_photo` for a user's own picture (from
+:mod:`app.services.lab.photo`, with :class:`PhotoRefused`); what a run says is in
+:mod:`app.services.lab.stats`. Angles here are in degrees where a person gives them (``_deg``
+names); results carry radians (``_rad``) as the models do.
 """
 
 import math
