@@ -215,8 +215,13 @@ def boundary_points(
     top, bottom = int(start.min()), int(start.max()) + length
     if profile_kind == "sky":
         sky, contrast = _local_sky(coarse, line, top_px)
-        dist = np.linalg.norm(pix[top:bottom].astype(np.float32) - sky[None, :, :], axis=2)
-        strip = 1.0 - np.minimum(dist / contrast[None, :], 1.0)
+        # np.linalg.norm's own sum of squares (conj() of real values is their copy), and the rest in
+        # place: the same float32 numbers in two thirds of the passes over a full-frame strip
+        diff = pix[top:bottom].astype(np.float32, copy=False) - sky[None, :, :]
+        strip = np.sqrt(np.add.reduce(np.multiply(diff, diff, out=diff), axis=2))
+        np.divide(strip, contrast[None, :], out=strip)
+        np.minimum(strip, 1.0, out=strip)
+        np.subtract(1.0, strip, out=strip)
     else:
         strip = pix[top:bottom].astype(np.float32) @ weights.astype(np.float32) - np.float32(offset)
     if across_px > 0:
