@@ -229,7 +229,8 @@ def boundary_points(
     profile = _down_columns(strip, start[None, :] - top + np.arange(length)[:, None])
     profile = _smooth_columns(np.ascontiguousarray(profile, dtype=np.float32), smooth_px)
     grad = np.diff(profile, axis=0)
-    noise = 1.4826 * float(median(np.abs(grad - median(grad)))) + 1e-6
+    spread = grad - median(grad)
+    noise = 1.4826 * float(median(np.abs(spread, out=spread))) + 1e-6
     fall = -grad
     # local maxima of the fall over +-2 rows
     peaks = (fall == cv2.dilate(fall, np.ones((5, 1), np.uint8))) & (fall > 0)
@@ -297,7 +298,8 @@ def _sky_above(profile: np.ndarray, idx: np.ndarray, scale: float = 1.0) -> np.n
     n = profile.shape[0]
     gap, reach = round(SKY_ABOVE_GAP_PX * scale), round(SKY_ABOVE_REACH_PX * scale)
     offsets = np.arange(gap, gap + reach + 1)
-    rows = np.clip(idx[:, None, :] - offsets[None, :, None] + 1, 0, n - 1)
+    rows = idx[:, None, :] - offsets[None, :, None] + 1
+    np.clip(rows, 0, n - 1, out=rows)
     return _down_columns(profile, rows).min(axis=1) > 0.5
 
 
@@ -316,7 +318,8 @@ def _smooth_above(texture_map: np.ndarray, start: np.ndarray, length: int, idx: 
     reach, gap = round(LOCAL_TEXTURE_REACH_PX * scale), round(LOCAL_TEXTURE_GAP_PX * scale)
     margin = reach + gap + 2
     cols = np.arange(w)
-    rows = np.clip(start[None, :] - margin + np.arange(length + 2 * margin)[:, None], 0, h - 1)
+    rows = start[None, :] - margin + np.arange(length + 2 * margin)[:, None]
+    np.clip(rows, 0, h - 1, out=rows)  # in place: a second large temporary costs more in fresh pages
     texture = _down_columns(texture_map, rows)
     cum = _running_sums(texture)
     # the fall idx lies between band rows idx and idx + 1, extended rows idx + margin and idx + margin + 1
@@ -408,6 +411,8 @@ def _texture_ratio(texture: np.ndarray, line_rows: np.ndarray, gap_px: int = 4, 
     """Mean |Laplacian| from ``gap_px`` to ``gap_px + reach_px`` above the line over the same below. [-]"""
     h = texture.shape[0]
     offsets = np.arange(gap_px, gap_px + reach_px)
-    up = np.clip(np.rint(line_rows[None, :] - offsets[:, None]).astype(int), 0, h - 1)
-    down = np.clip(np.rint(line_rows[None, :] + offsets[:, None]).astype(int), 0, h - 1)
+    up = np.rint(line_rows[None, :] - offsets[:, None]).astype(int)
+    down = np.rint(line_rows[None, :] + offsets[:, None]).astype(int)
+    np.clip(up, 0, h - 1, out=up)
+    np.clip(down, 0, h - 1, out=down)
     return float(_down_columns(texture, up).mean() / (_down_columns(texture, down).mean() + 1e-6))

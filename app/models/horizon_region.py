@@ -170,11 +170,15 @@ def region_lines(image: np.ndarray, max_slope_deg: float = MAX_SLOPE_DEG, per_cr
     # (offsets are whole rows, so rint(offset + x) = offset + rint(x) but at exact halves, which
     # slope (col - cx) with cx half-way between columns only reaches on the level line, at x = 0)
     shift = np.rint(slopes[None, :] * (cols[:, None] - cx)).astype(np.intp)
-    k = np.clip(shift[:, :, None] + offsets.astype(np.intp)[None, None, :], 0, hs).reshape(ws, -1)
+    # in place here and below: on this machine a second large temporary beside the first costs more
+    # in fresh pages than the arithmetic
+    k = shift[:, :, None] + offsets.astype(np.intp)[None, None, :]
+    k = np.clip(k, 0, hs, out=k).reshape(ws, -1)
     by_column = np.ascontiguousarray(prefix.transpose(1, 0, 2), dtype=np.float64)
-    above = np.zeros((s.size, stack.shape[2]))
+    above, taken = np.zeros((s.size, stack.shape[2])), np.empty((s.size, stack.shape[2]))
     for c in cols:
-        above += np.take(by_column[c], k[c], axis=0)
+        # into one buffer; "clip" (k is within the table already) spares numpy's own buffering of out=
+        above += np.take(by_column[c], k[c], axis=0, out=taken, mode="clip")
     below = total[None, :] - above
     n_a, n_b = above[:, 0], below[:, 0]
     keep = (n_a >= MIN_REGION_FRACTION * hs * ws) & (n_b >= MIN_REGION_FRACTION * hs * ws)
@@ -188,13 +192,17 @@ def region_lines(image: np.ndarray, max_slope_deg: float = MAX_SLOPE_DEG, per_cr
     def covariance(sums, n):
         mean = sums[:, 1 : 1 + nf] / n[:, None]
         second = (sums[:, 1 + nf :] / n[:, None])[:, symmetric]
-        return second - mean[:, :, None] * mean[:, None, :] + 1e-3 * np.eye(nf)
+        second -= mean[:, :, None] * mean[:, None, :]
+        second += 1e-3 * np.eye(nf)
+        return second
 
     above, below, n_a, n_b = above[keep], below[keep], n_a[keep], n_b[keep]
     ca, cb = covariance(above, n_a), covariance(below, n_b)
     n = n_a + n_b
     diff = above[:, 1 : 1 + nf] / n_a[:, None] - below[:, 1 : 1 + nf] / n_b[:, None]
-    pooled = (n_a[:, None, None] * ca + n_b[:, None, None] * cb) / n[:, None, None]
+    pooled = n_a[:, None, None] * ca
+    pooled += n_b[:, None, None] * cb
+    pooled /= n[:, None, None]
     criteria = (
         # Ettinger's homogeneity of both regions
         1.0 / (np.linalg.det(ca) + np.linalg.det(cb) + np.trace(ca, axis1=1, axis2=2) ** 2 + np.trace(cb, axis1=1, axis2=2) ** 2),
