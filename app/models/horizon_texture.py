@@ -179,7 +179,7 @@ def first_departure_rows(image: np.ndarray, seed_rows_px: np.ndarray, contrast: 
     seed_rows_px : ndarray
         (W,) the texture cue's line on the frame. [px]
     contrast : ndarray
-        (W,) the water's departure from the sky (:func:`app.models.horizon_sea_sky.water_contrast`). [image units]
+        (W,) the water's departure from the sky (:func:`app.models.horizon_sides.water_contrast`). [image units]
     scale : float
         :func:`app.models.horizon_boundary.pixel_scale` of the frame. [-]
 

@@ -18,7 +18,7 @@ from app.models.horizon_detect import HorizonNotFound, detect, undistort_points
 from app.models.horizon_image import CameraGeometry, distort, horizon_dip
 from app.models.horizon_quality import line_parameter_covariance, residual_model
 from app.models.horizon_render import Scene, render_horizon
-from app.models.horizon_sea_sky import not_sky_above, water_contrast
+from app.models.horizon_sides import not_sky_above, water_contrast
 from app.models.horizon_texture import first_departure_rows
 from app.services.lab.photo import PhotoRefused, measure_photo
 from bench import photos as bench_photos
